@@ -1,0 +1,17 @@
+# The `anode` executable: thin drivers, one folder per subcommand (style G13).
+add_library(anode_app_common STATIC
+  common/parameters.cc
+  common/scene_parameters.cc
+)
+target_include_directories(anode_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(anode_app_common dem)  # plain signature (deal_ii_setup_target)
+deal_ii_setup_target(anode_app_common)
+
+add_executable(anode
+  main.cc
+  commands.cc
+  pour/pour.cc
+  conduct/conduct.cc
+)
+target_link_libraries(anode anode_app_common dem fem coupling)
+deal_ii_setup_target(anode)

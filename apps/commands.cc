@@ -1,0 +1,17 @@
+// The registry of subcommands: adding one = one source file in apps/<name>/ + one line here.
+#include "common/command.h"
+
+namespace anode {
+
+Command pour_command();
+Command conduct_command();
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> all = {
+      pour_command(),
+      conduct_command(),
+  };
+  return all;
+}
+
+}  // namespace anode

@@ -1,0 +1,26 @@
+# dem: the discrete element core. Depends on Eigen, HDF5 and OpenMP only (no deal.II here).
+add_library(dem
+  src/contact/contact_law.cc
+  src/integrate/rigid_rotation.cc
+  src/integrate/simulation.cc
+  src/io/atomic_file.cc
+  src/io/checkpoint.cc
+  src/io/csv_writer.cc
+  src/io/hdf5_file.cc
+  src/io/json_writer.cc
+  src/io/particle_output.cc
+  src/io/progress.cc
+  src/io/run_directory.cc
+  src/neighbors/neighbor_list.cc
+  src/particles/clump_shapes.cc
+  src/particles/clump_template.cc
+  src/particles/insertion.cc
+  src/particles/material.cc
+  src/particles/particle_system.cc
+  src/scenes/container.cc
+  src/walls/wall.cc
+)
+target_include_directories(dem PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_include_directories(dem SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${HDF5_C_LIBRARIES})
+target_compile_options(dem PRIVATE -Wall -Wextra)

@@ -1,0 +1,51 @@
+#pragma once
+// A contact law composed of sub-models by role (style G3): a normal model (linear or Hertz)
+// with its dashpot, the Coulomb tangential spring, optional rolling resistance. The
+// combination is chosen by name at setup and dispatched statically in the force loop.
+#include <string>
+#include <vector>
+
+#include "dem/contact/contact_geometry.h"
+#include "dem/contact/normal_models.h"
+#include "dem/contact/rolling_model.h"
+#include "dem/contact/tangential_model.h"
+
+namespace dem {
+
+template <class Normal, bool with_rolling>
+struct ContactLaw {
+  static constexpr std::size_t history_size = CoulombTangential::history_size;
+
+  /// Evaluates the contact; `history` holds history_size doubles owned by this contact.
+  static ContactForce evaluate(const ContactGeometry& g, const ContactKinematics& k,
+                               const PairParameters& p, real* history) {
+    ContactForce out;
+    const real normal_velocity = k.relative_velocity.dot(g.normal);
+    typename Normal::Stiffness s;
+    const real fn = Normal::force(g, normal_velocity, p, s);
+    const Vec3 tangential_velocity = k.relative_velocity - normal_velocity * g.normal;
+    const Vec3 ft = CoulombTangential::force(g.normal, tangential_velocity, s.elastic_force,
+                                             s.tangential_stiffness, s.tangential_damping,
+                                             p.friction, k.dt, history);
+    out.normal_force = fn;
+    out.force = fn * g.normal + ft;
+    if constexpr (with_rolling)
+      out.rolling_torque = ConstantRollingTorque::torque(g, k, s.elastic_force, p.rolling_friction);
+    return out;
+  }
+};
+
+/// The laws selectable by name.
+enum class NormalModel { linear, hertz };
+
+struct ContactModelChoice {
+  NormalModel normal = NormalModel::linear;
+  bool rolling = false;
+  std::size_t history_size() const { return CoulombTangential::history_size; }
+  /// "linear" or "hertz"; throws InputError listing the valid names otherwise.
+  static NormalModel parse_normal(const std::string& name);
+  static std::vector<std::string> normal_names() { return {"linear", "hertz"}; }
+  std::string describe() const;
+};
+
+}  // namespace dem

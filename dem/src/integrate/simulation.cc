@@ -1,0 +1,499 @@
+#include "dem/integrate/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "dem/core/error.h"
+#include "dem/integrate/rigid_rotation.h"
+
+namespace dem {
+
+namespace {
+int max_threads() {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// Dispatches a call on the contact law chosen at setup (static in the hot loop, style G3).
+template <class F>
+void with_law(const ContactModelChoice& c, F&& f) {
+  if (c.normal == NormalModel::linear) {
+    if (c.rolling)
+      f(ContactLaw<LinearSpringDashpot, true>{});
+    else
+      f(ContactLaw<LinearSpringDashpot, false>{});
+  } else {
+    if (c.rolling)
+      f(ContactLaw<HertzMindlin, true>{});
+    else
+      f(ContactLaw<HertzMindlin, false>{});
+  }
+}
+
+struct PairState {  // geometry and kinematics of one sphere pair
+  ContactGeometry geometry;
+  ContactKinematics kinematics;
+  real arm_i, arm_j;
+};
+
+inline bool pair_state(const SphereArrays& s, index_t i, index_t j, real dt, PairState& out) {
+  const Vec3 d = s.position[i] - s.position[j];
+  const real r_sum = s.radius[i] + s.radius[j];
+  const real dist2 = d.squaredNorm();
+  if (dist2 >= r_sum * r_sum) return false;
+  const real dist = std::sqrt(dist2);
+  const Vec3 n = d / dist;
+  const real overlap = r_sum - dist;
+  out.arm_i = s.radius[i] - 0.5 * overlap;
+  out.arm_j = s.radius[j] - 0.5 * overlap;
+  out.geometry.normal = n;
+  out.geometry.overlap = overlap;
+  out.geometry.effective_radius = s.radius[i] * s.radius[j] / r_sum;
+  const real mi = s.body_mass[i], mj = s.body_mass[j];
+  out.geometry.effective_mass = mi * mj / (mi + mj);
+  // v_i + w_i x (-arm_i n) - v_j - w_j x (arm_j n)
+  out.kinematics.relative_velocity =
+      s.velocity[i] - s.velocity[j] -
+      (out.arm_i * s.angular_velocity[i] + out.arm_j * s.angular_velocity[j]).cross(n);
+  out.kinematics.relative_angular_velocity = s.angular_velocity[i] - s.angular_velocity[j];
+  out.kinematics.dt = dt;
+  return true;
+}
+
+struct WallState {
+  ContactGeometry geometry;
+  ContactKinematics kinematics;
+  Vec3 point;
+};
+
+inline bool wall_state(const SphereArrays& s, const Wall& wall, index_t i, real dt,
+                       WallState& out) {
+  const auto c = wall.contact(s.position[i], s.radius[i]);
+  if (!c || c->overlap <= 0) return false;
+  out.geometry.normal = c->normal;
+  out.geometry.overlap = c->overlap;
+  out.geometry.effective_radius = s.radius[i];
+  out.geometry.effective_mass = s.body_mass[i];
+  out.point = c->point;
+  const Vec3 arm = c->point - s.position[i];
+  out.kinematics.relative_velocity =
+      s.velocity[i] + s.angular_velocity[i].cross(arm) - wall.velocity_at(c->point);
+  out.kinematics.relative_angular_velocity = s.angular_velocity[i] - wall.angular_velocity();
+  out.kinematics.dt = dt;
+  return true;
+}
+
+void check_planes(const std::vector<Wall>& walls) {
+  for (std::size_t a = 0; a < walls.size(); ++a)
+    for (std::size_t b = a + 1; b < walls.size(); ++b) {
+      const auto* pa = std::get_if<PlaneGeometry>(&walls[a].geometry());
+      const auto* pb = std::get_if<PlaneGeometry>(&walls[b].geometry());
+      if (!pa || !pb) continue;
+      const real c = pa->normal.dot(pb->normal);
+      const real gap = (pb->point - pa->point).dot(pa->normal);
+      if (c < -1 + 1e-9 && gap <= 0)
+        throw InputError(cat("walls '", walls[a].name(), "' and '", walls[b].name(),
+                             "' overlap: they face each other with a gap of ", gap,
+                             " m, so no particle fits between them; move one of them"));
+      if (c > 1 - 1e-9 && std::abs(gap) < 1e-12)
+        throw InputError(cat("walls '", walls[a].name(), "' and '", walls[b].name(),
+                             "' coincide; remove one of them"));
+    }
+}
+}  // namespace
+
+Simulation::Simulation(ParticleSystem& system, std::vector<Wall> walls,
+                       SimulationSettings settings)
+    : system_(system), walls_(std::move(walls)), settings_(settings) {}
+
+real Simulation::critical_time_step() const {
+  const MaterialTable& m = system_.materials();
+  if (settings_.contact.normal == NormalModel::linear) {
+    real k_max = 0;
+    for (std::size_t a = 0; a < m.size(); ++a)
+      for (std::size_t b = 0; b < m.size(); ++b)
+        k_max = std::max({k_max, m.pair(a, b).normal_stiffness, m.pair(a, b).tangential_stiffness});
+    // Two bodies of the smallest contact mass: omega^2 = k / m*, m* = m/2; dt_crit = 2/omega.
+    return 2 * std::sqrt(0.5 * system_.smallest_contact_mass() / k_max);
+  }
+  // Rayleigh step of the particle materials (walls are geometry; their modulus may be huge).
+  const SphereArrays& s = system_.spheres;
+  real dt = 1e300;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Material& mat = m[s.material[i]];
+    const real r_min = s.radius[i];
+    const real rho = mat.density * system_.density_scale();
+    dt = std::min(dt, pi * r_min * std::sqrt(rho / mat.shear_modulus()) /
+                          (0.1631 * mat.poisson_ratio + 0.8766));
+  }
+  return dt;
+}
+
+void Simulation::setup() {
+  if (ready_) return;
+  validate_scene();
+  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size());
+  neighbors_->build(system_, walls_);
+  compute_forces();
+  ready_ = true;
+}
+
+void Simulation::setup_from_restart(real skin, NeighborList::State neighbor_state) {
+  settings_.skin = skin;
+  validate_scene();
+  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size());
+  neighbors_->set_state(std::move(neighbor_state));
+  ready_ = true;
+}
+
+void Simulation::validate_scene() {
+  SphereArrays& s = system_.spheres;
+  if (s.size() == 0)
+    throw InputError("the scene is empty: no particle was created (check the particle count, "
+                     "the insertion region and the recipe)");
+  if (!system_.materials().finalized())
+    throw std::logic_error("MaterialTable::finalize() must be called before Simulation::setup()");
+  const real dt = settings_.time_step;
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw InputError(cat("time_step = ", dt, " s must be > 0"));
+  for (const auto& w : walls_) {
+    validate_wall(w);
+    if (w.material() >= system_.materials().size())
+      throw InputError(cat("wall '", w.name(), "': material index ", w.material(), " undefined"));
+  }
+  check_planes(walls_);
+  const real critical = critical_time_step();
+  if (dt > settings_.time_step_safety * critical)
+    throw InputError(cat("time_step = ", dt, " s is above ", settings_.time_step_safety,
+                         " x the critical step ", critical,
+                         " s (stiffest contact, lightest body); use time_step <= ",
+                         settings_.time_step_safety * critical, " s"));
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (const auto& w : walls_)
+      if (const auto c = w.contact(s.position[i], s.radius[i]); c && c->overlap > s.radius[i])
+        throw InputError(cat("sphere ", i, " at (", s.position[i].transpose(),
+                             ") starts beyond wall '", w.name(),
+                             "' (overlap > radius); move the insertion region inside the walls"));
+  if (settings_.skin <= 0) {
+    real r_min = 1e300;
+    for (const real r : s.radius) r_min = std::min(r_min, r);
+    settings_.skin = 0.5 * r_min;
+  }
+}
+
+void Simulation::kick(real half_dt) {
+  SphereArrays& s = system_.spheres;
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (s.clump[i] >= 0) continue;
+    s.velocity[i] += (half_dt / s.body_mass[i]) * s.force[i];
+    s.angular_velocity[i] += (half_dt * s.inverse_inertia[i]) * s.torque[i];
+  }
+  ClumpArrays& c = system_.clumps;
+  const std::ptrdiff_t nc = std::ptrdiff_t(c.size());
+#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+    c.velocity[k] += (half_dt / c.mass[k]) * c.force[k];
+    c.angular_momentum[k] += half_dt * c.torque[k];
+  }
+}
+
+void Simulation::drift(real dt) {
+  SphereArrays& s = system_.spheres;
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (s.clump[i] < 0) s.position[i] += dt * s.velocity[i];
+  ClumpArrays& c = system_.clumps;
+  const std::ptrdiff_t nc = std::ptrdiff_t(c.size());
+#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+    c.position[k] += dt * c.velocity[k];
+    c.orientation[k] =
+        rotate_free_body(c.orientation[k], c.angular_momentum[k], c.principal_inertia[k], dt);
+  }
+  if (nc > 0) system_.update_members();
+}
+
+void Simulation::step() {
+  if (!ready_) setup();
+  const real dt = settings_.time_step;
+  kick(0.5 * dt);
+  drift(dt);
+  for (auto& w : walls_) w.advance(time_, dt);
+  time_ += dt;
+  ++step_;
+  if (neighbors_->needs_rebuild(system_, walls_)) neighbors_->build(system_, walls_);
+  compute_forces();
+  kick(0.5 * dt);
+  if (settings_.check_interval > 0 && step_ % std::uint64_t(settings_.check_interval) == 0)
+    check_state();
+}
+
+void Simulation::run(std::size_t n, const std::function<void(const Simulation&)>& observer,
+                     std::size_t every) {
+  if (!ready_) setup();
+  for (std::size_t k = 0; k < n; ++k) {
+    step();
+    if (observer && every > 0 && (k + 1) % every == 0) observer(*this);
+  }
+}
+
+void Simulation::compute_forces() {
+  with_law(settings_.contact, [&](auto law) { contact_forces<decltype(law)>(); });
+  // Clumps: sum member forces and moments about the centre of mass (thesis eqs 5.10-5.11).
+  SphereArrays& s = system_.spheres;
+  ClumpArrays& c = system_.clumps;
+  const Vec3 g = settings_.gravity;
+  const std::ptrdiff_t nc = std::ptrdiff_t(c.size());
+#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
+  for (std::ptrdiff_t k = 0; k < nc; ++k) {
+    Vec3 f = c.mass[k] * g, t = Vec3::Zero();
+    for (index_t m = c.first_member[k]; m < c.first_member[k] + c.n_members[k]; ++m) {
+      f += s.force[m];
+      t += (s.position[m] - c.position[k]).cross(s.force[m]) + s.torque[m];
+    }
+    c.force[k] = f;
+    c.torque[k] = t;
+  }
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (s.clump[i] < 0) s.force[i] += s.body_mass[i] * g;
+}
+
+template <class Law>
+void Simulation::contact_forces() {
+  SphereArrays& s = system_.spheres;
+  const MaterialTable& materials = system_.materials();
+  NeighborList& nl = *neighbors_;
+  const std::size_t n = s.size();
+  const std::size_t hs = Law::history_size;
+  const real dt = settings_.time_step;
+  const std::ptrdiff_t n_pairs = std::ptrdiff_t(nl.n_pairs());
+  const int n_threads = n_pairs > parallel_threshold ? max_threads() : 1;
+  if (int(thread_force_.size()) != n_threads) {
+    thread_force_.assign(std::size_t(n_threads), {});
+    thread_torque_.assign(std::size_t(n_threads), {});
+  }
+  thread_wall_force_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
+  thread_wall_torque_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
+  for (int t = 1; t < n_threads; ++t) {
+    thread_force_[std::size_t(t)].resize(n);
+    thread_torque_[std::size_t(t)].resize(n);
+  }
+  const index_t* first = nl.first().data();
+  const index_t* second = nl.second().data();
+  real* history = nl.history().data();
+
+#pragma omp parallel num_threads(n_threads) if (n_threads > 1)
+  {
+    const int tid = thread_id();
+    Vec3* force = tid == 0 ? s.force.data() : thread_force_[std::size_t(tid)].data();
+    Vec3* torque = tid == 0 ? s.torque.data() : thread_torque_[std::size_t(tid)].data();
+    if (tid == 0) {
+      std::fill(s.force.begin(), s.force.end(), Vec3::Zero());
+      std::fill(s.torque.begin(), s.torque.end(), Vec3::Zero());
+    } else {
+      std::fill(force, force + n, Vec3::Zero());
+      std::fill(torque, torque + n, Vec3::Zero());
+    }
+#pragma omp barrier
+
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t p = 0; p < n_pairs; ++p) {
+      const index_t i = first[p], j = second[p];
+      real* h = history + std::size_t(p) * hs;
+      PairState st;
+      if (!pair_state(s, i, j, dt, st)) {
+        for (std::size_t k = 0; k < hs; ++k) h[k] = 0;  // separated: history starts afresh
+        continue;
+      }
+      const PairParameters& pp = materials.pair(s.material[i], s.material[j]);
+      const ContactForce cf = Law::evaluate(st.geometry, st.kinematics, pp, h);
+      const Vec3 n_cross_f = st.geometry.normal.cross(cf.force);
+      force[i] += cf.force;
+      force[j] -= cf.force;
+      torque[i] += cf.rolling_torque - st.arm_i * n_cross_f;
+      torque[j] -= cf.rolling_torque + st.arm_j * n_cross_f;
+    }
+
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const Wall& wall = walls_[w];
+      const auto& candidates = nl.wall_spheres(w);
+      real* wall_history = nl.wall_history(w).data();
+      const Vec3 centre = wall.torque_centre();
+      const std::ptrdiff_t nw = std::ptrdiff_t(candidates.size());
+      Vec3 wall_force = Vec3::Zero(), wall_torque = Vec3::Zero();
+      const std::uint16_t wall_material = wall.material();
+#pragma omp for schedule(static) nowait
+      for (std::ptrdiff_t k = 0; k < nw; ++k) {
+        const index_t i = candidates[std::size_t(k)];
+        real* h = wall_history + std::size_t(k) * hs;
+        WallState st;
+        if (!wall_state(s, wall, i, dt, st)) {
+          for (std::size_t q = 0; q < hs; ++q) h[q] = 0;
+          continue;
+        }
+        const PairParameters& pp = materials.pair(s.material[i], wall_material);
+        const ContactForce cf = Law::evaluate(st.geometry, st.kinematics, pp, h);
+        force[i] += cf.force;
+        torque[i] += cf.rolling_torque + (st.point - s.position[i]).cross(cf.force);
+        wall_force -= cf.force;
+        wall_torque -= (st.point - centre).cross(cf.force) + cf.rolling_torque;
+      }
+      thread_wall_force_[std::size_t(tid)][w] = wall_force;
+      thread_wall_torque_[std::size_t(tid)][w] = wall_torque;
+    }
+
+    if (n_threads > 1) {
+#pragma omp barrier
+      const std::ptrdiff_t nn = std::ptrdiff_t(n);
+#pragma omp for schedule(static)
+      for (std::ptrdiff_t i = 0; i < nn; ++i)
+        for (int t = 1; t < n_threads; ++t) {
+          s.force[i] += thread_force_[std::size_t(t)][i];
+          s.torque[i] += thread_torque_[std::size_t(t)][i];
+        }
+    }
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].force = Vec3::Zero();
+    walls_[w].torque = Vec3::Zero();
+    for (int t = 0; t < n_threads; ++t) {
+      walls_[w].force += thread_wall_force_[std::size_t(t)][w];
+      walls_[w].torque += thread_wall_torque_[std::size_t(t)][w];
+    }
+  }
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  std::vector<ContactRecord> out;
+  if (!neighbors_) return out;
+  const SphereArrays& s = system_.spheres;
+  const MaterialTable& materials = system_.materials();
+  const NeighborList& nl = *neighbors_;
+  const std::size_t hs = nl.history_size();
+  with_law(settings_.contact, [&](auto law) {
+    using Law = decltype(law);
+    std::vector<real> scratch(hs);
+    for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
+      const index_t i = nl.first()[p], j = nl.second()[p];
+      PairState st;
+      if (!pair_state(s, i, j, 0.0, st)) continue;
+      std::copy_n(&nl.history()[p * hs], hs, scratch.data());
+      const ContactForce cf = Law::evaluate(st.geometry, st.kinematics,
+                                            materials.pair(s.material[i], s.material[j]),
+                                            scratch.data());
+      const Vec3 n = st.geometry.normal;
+      out.push_back({i, std::int64_t(j), s.position[j] + (s.radius[j] - 0.5 * st.geometry.overlap) * n,
+                     n, st.geometry.overlap,
+                     std::sqrt(st.geometry.effective_radius * st.geometry.overlap),
+                     cf.normal_force, cf.force - cf.normal_force * n});
+    }
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      const auto& candidates = nl.wall_spheres(w);
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        const index_t i = candidates[k];
+        WallState st;
+        if (!wall_state(s, walls_[w], i, 0.0, st)) continue;
+        std::copy_n(&nl.wall_history(w)[k * hs], hs, scratch.data());
+        const ContactForce cf =
+            Law::evaluate(st.geometry, st.kinematics,
+                          materials.pair(s.material[i], walls_[w].material()), scratch.data());
+        const Vec3 n = st.geometry.normal;
+        out.push_back({i, -1 - std::int64_t(w), st.point, n, st.geometry.overlap,
+                       std::sqrt(st.geometry.effective_radius * st.geometry.overlap),
+                       cf.normal_force, cf.force - cf.normal_force * n});
+      }
+    }
+  });
+  return out;
+}
+
+std::vector<int> Simulation::coordination() const {
+  std::vector<int> z(system_.n_spheres(), 0);
+  for (const auto& c : contacts()) {
+    ++z[c.sphere_i];
+    if (c.sphere_j >= 0) ++z[std::size_t(c.sphere_j)];
+  }
+  return z;
+}
+
+real Simulation::elastic_energy() const {
+  real e = 0;
+  const auto& materials = system_.materials();
+  const auto& s = system_.spheres;
+  const NeighborList& nl = *neighbors_;
+  const std::size_t hs = nl.history_size();
+  auto spring = [&](const PairParameters& p, real overlap, const real* h) {
+    if (settings_.contact.normal == NormalModel::linear) {
+      const Vec3 xi(h[0], h[1], h[2]);
+      return 0.5 * p.normal_stiffness * overlap * overlap +
+             0.5 * p.tangential_stiffness * xi.squaredNorm();
+    }
+    return 0.0;  // Hertz: normal part added by the caller
+  };
+  for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
+    const index_t i = nl.first()[p], j = nl.second()[p];
+    PairState st;
+    if (!pair_state(s, i, j, 0.0, st)) continue;
+    const auto& pp = materials.pair(s.material[i], s.material[j]);
+    e += spring(pp, st.geometry.overlap, &nl.history()[p * hs]);
+    if (settings_.contact.normal == NormalModel::hertz)
+      e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
+           std::pow(st.geometry.overlap, 2.5);
+  }
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const auto& candidates = nl.wall_spheres(w);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      WallState st;
+      if (!wall_state(s, walls_[w], candidates[k], 0.0, st)) continue;
+      const auto& pp = materials.pair(s.material[candidates[k]], walls_[w].material());
+      e += spring(pp, st.geometry.overlap, &nl.wall_history(w)[k * hs]);
+      if (settings_.contact.normal == NormalModel::hertz)
+        e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
+             std::pow(st.geometry.overlap, 2.5);
+    }
+  }
+  return e;
+}
+
+real Simulation::gravitational_energy() const {
+  real e = 0;
+  const auto& s = system_.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.clump[i] < 0) e -= s.body_mass[i] * settings_.gravity.dot(s.position[i]);
+  const auto& c = system_.clumps;
+  for (std::size_t k = 0; k < c.size(); ++k) e -= c.mass[k] * settings_.gravity.dot(c.position[k]);
+  return e;
+}
+
+void Simulation::check_state() const {
+  const auto& s = system_.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (!s.position[i].allFinite() || !s.velocity[i].allFinite() || !s.force[i].allFinite())
+      throw SimulationError(cat(
+          "step ", step_, " (t = ", time_, " s): sphere ", i,
+          s.clump[i] >= 0 ? cat(" (clump ", s.clump[i], ")") : std::string(),
+          " has a non-finite position, velocity or force. The time step ", settings_.time_step,
+          " s may be too large for the contact stiffness (critical ", critical_time_step(),
+          " s), or the input has an overlap too deep; reduce time_step or check the scene"));
+}
+
+}  // namespace dem

@@ -1,0 +1,113 @@
+#include "dem/particles/material.h"
+
+#include <cmath>
+#include <limits>
+
+#include "dem/core/error.h"
+
+namespace dem {
+
+namespace {
+void check_range(const std::string& material, const char* name, real value, real lo, real hi,
+                 bool lo_open = false) {
+  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+  if (!ok)
+    throw InputError(cat("material '", material, "': ", name, " = ", value, " must be in ",
+                         lo_open ? "(" : "[", lo, ", ", hi, "]"));
+}
+constexpr real big = std::numeric_limits<real>::max();
+
+real series(real a, real b) { return a * b / (a + b); }
+}  // namespace
+
+void Material::validate() const {
+  check_range(name, "density", density, 0, big, true);
+  check_range(name, "normal_stiffness", normal_stiffness, 0, big, true);
+  check_range(name, "tangential_stiffness", tangential_stiffness, 0, big);
+  check_range(name, "youngs_modulus", youngs_modulus, 0, big, true);
+  check_range(name, "poisson_ratio", poisson_ratio, -1, 0.5);
+  check_range(name, "friction", friction, 0, 10);
+  check_range(name, "restitution", restitution, 0, 1, true);
+  check_range(name, "rolling_friction", rolling_friction, 0, 10);
+  check_range(name, "tangential_damping_ratio", tangential_damping_ratio, 0, 10);
+}
+
+real linear_damping_factor(real e) {
+  if (e >= 1) return 0;
+  const real l = std::log(e);
+  return 2 * (-l) / std::sqrt(pi * pi + l * l);
+}
+
+real hertz_damping_factor(real e) {
+  if (e >= 1) return 0;
+  const real l = std::log(e);
+  const real beta = l / std::sqrt(l * l + pi * pi);
+  return -2 * std::sqrt(5.0 / 6.0) * beta;
+}
+
+std::uint16_t MaterialTable::add(const Material& m) {
+  m.validate();
+  for (const auto& existing : materials_)
+    if (existing.name == m.name) throw InputError(cat("material '", m.name, "' defined twice"));
+  materials_.push_back(m);
+  pairs_.clear();
+  return std::uint16_t(materials_.size() - 1);
+}
+
+std::uint16_t MaterialTable::index_of(const std::string& name) const {
+  for (std::size_t i = 0; i < materials_.size(); ++i)
+    if (materials_[i].name == name) return std::uint16_t(i);
+  throw InputError(cat("unknown material '", name, "'"));
+}
+
+void MaterialTable::add_override(const PairOverride& o) {
+  overrides_.push_back(o);
+  pairs_.clear();
+}
+
+void MaterialTable::finalize() {
+  const std::size_t n = materials_.size();
+  if (n == 0) throw InputError("no material defined");
+  pairs_.assign(n * n, PairParameters{});
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::size_t b = 0; b < n; ++b) {
+      const Material& A = materials_[a];
+      const Material& B = materials_[b];
+      PairParameters& p = pairs_[a * n + b];
+      p.normal_stiffness = series(A.normal_stiffness, B.normal_stiffness);
+      p.tangential_stiffness = (A.tangential_stiffness > 0 && B.tangential_stiffness > 0)
+                                   ? series(A.tangential_stiffness, B.tangential_stiffness)
+                                   : 0.0;
+      p.effective_modulus = 1.0 / ((1 - A.poisson_ratio * A.poisson_ratio) / A.youngs_modulus +
+                                   (1 - B.poisson_ratio * B.poisson_ratio) / B.youngs_modulus);
+      p.effective_shear_modulus = 1.0 / ((2 - A.poisson_ratio) / A.shear_modulus() +
+                                         (2 - B.poisson_ratio) / B.shear_modulus());
+      // Mixing rule for the dimensionless coefficients: arithmetic mean, unless overridden.
+      p.friction = 0.5 * (A.friction + B.friction);
+      p.restitution = 0.5 * (A.restitution + B.restitution);
+      p.rolling_friction = 0.5 * (A.rolling_friction + B.rolling_friction);
+      p.tangential_damping_ratio = 0.5 * (A.tangential_damping_ratio + B.tangential_damping_ratio);
+    }
+  for (const auto& o : overrides_) {
+    const auto a = index_of(o.material_a), b = index_of(o.material_b);
+    for (auto* p : {&pairs_[a * n + b], &pairs_[b * n + a]}) {
+      if (o.friction) p->friction = *o.friction;
+      if (o.restitution) p->restitution = *o.restitution;
+      if (o.rolling_friction) p->rolling_friction = *o.rolling_friction;
+      if (o.normal_stiffness) p->normal_stiffness = *o.normal_stiffness;
+      if (o.tangential_stiffness) p->tangential_stiffness = *o.tangential_stiffness;
+    }
+    if (o.friction && (*o.friction < 0 || *o.friction > 10))
+      throw InputError(cat("pair ", o.material_a, "-", o.material_b, ": friction = ", *o.friction,
+                           " must be in [0, 10]"));
+    if (o.restitution && (*o.restitution <= 0 || *o.restitution > 1))
+      throw InputError(cat("pair ", o.material_a, "-", o.material_b,
+                           ": restitution = ", *o.restitution, " must be in (0, 1]"));
+  }
+  for (auto& p : pairs_) {
+    p.linear_damping = linear_damping_factor(p.restitution);
+    p.hertz_damping = hertz_damping_factor(p.restitution);
+  }
+}
+
+}  // namespace dem

@@ -1,0 +1,49 @@
+# One GoogleTest executable per module. Tiers are labelled by the test suite's name prefix:
+#   Unit*         -> label unit          (fast, pure functions)
+#   Verification* -> label verification  (analytic solutions, conservation, convergence)
+#   Validation*   -> label validation    (against measured data)
+# so `ctest -L unit` is the quick loop and `ctest -L verification` checks the physics.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(anode_test_executable name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  foreach(tier IN ITEMS Unit Verification Validation)
+    string(TOLOWER ${tier} label)
+    gtest_discover_tests(${name}
+      TEST_FILTER "${tier}*"
+      TEST_PREFIX "${name}."
+      PROPERTIES LABELS "${label}" ENVIRONMENT "ANODE_BINARY=$<TARGET_FILE:anode>;ANODE_SOURCE_DIR=${CMAKE_SOURCE_DIR};ASAN_OPTIONS=detect_leaks=0"
+      DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+anode_test_executable(dem_tests
+  SOURCES
+    dem/test_clump_mass.cc
+    dem/test_contact_laws.cc
+    dem/test_io.cc
+    dem/test_walls.cc
+    dem/test_neighbors.cc
+    dem/test_collisions.cc
+    dem/test_dynamics.cc
+    dem/test_restart.cc
+  LIBRARIES dem)
+target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
+
+find_package(VTK COMPONENTS IOXML CommonCore CommonDataModel QUIET)
+if(NOT VTK_FOUND)
+  message(FATAL_ERROR "the tests read VTK files back with VTK: install 'libvtk9-dev' (run: bash scripts/install-deps.sh)")
+endif()
+anode_test_executable(apps_tests
+  SOURCES
+    apps/test_command_line.cc
+  LIBRARIES dem VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
+add_dependencies(apps_tests anode)
+
+# FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
+# resistor-network / constriction side of the coupling.
+anode_test_executable(fem_tests SOURCES fem/test_conduction.cc LIBRARIES fem)
+anode_test_executable(coupling_tests SOURCES coupling/test_network.cc LIBRARIES coupling)

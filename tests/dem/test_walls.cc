@@ -1,0 +1,135 @@
+// Unit tests of wall geometry and motion, and a servo-controlled plate holding a stress.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/particles/insertion.h"
+#include "dem/scenes/container.h"
+#include "scene_helpers.h"
+
+namespace dem {
+namespace {
+
+TEST(UnitWalls, PlaneOverlapAndNormal) {
+  const Wall w("p", PlaneGeometry{Vec3(0, 0, 1), Vec3::UnitZ()}, 0);
+  const auto c = w.contact(Vec3(0.3, 0.2, 1.4), 0.5);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->overlap, 0.1, 1e-15);
+  EXPECT_EQ(c->normal, Vec3::UnitZ());
+  EXPECT_NEAR((c->point - Vec3(0.3, 0.2, 1.0)).norm(), 0, 1e-15);
+  EXPECT_FALSE(w.contact(Vec3(0, 0, 1.6), 0.5));
+}
+
+TEST(UnitWalls, RectangleFaceAndEdge) {
+  const Wall w("plate", RectangleGeometry{Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitX(), 1.0, 0.5}, 0);
+  const auto face = w.contact(Vec3(0.2, 0.1, -0.3), 0.4);  // two-sided: from below
+  ASSERT_TRUE(face);
+  EXPECT_NEAR(face->overlap, 0.1, 1e-14);
+  EXPECT_NEAR(face->normal.z(), -1, 1e-14);
+  const auto edge = w.contact(Vec3(1.3, 0, 0.3), 0.5);  // beyond the x edge, diagonal
+  ASSERT_TRUE(edge);
+  EXPECT_NEAR(edge->overlap, 0.5 - std::sqrt(0.18), 1e-14);
+  EXPECT_NEAR(edge->normal.dot(Vec3(1, 0, 1).normalized()), 1, 1e-14);
+  EXPECT_FALSE(w.contact(Vec3(2, 0, 0), 0.5));
+}
+
+TEST(UnitWalls, CylinderInnerSurface) {
+  const Wall w("tube", CylinderGeometry{Vec3::Zero(), Vec3::UnitZ(), 1.0, 0, 5}, 0);
+  const auto c = w.contact(Vec3(0.8, 0, 2), 0.3);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->overlap, 0.1, 1e-14);
+  EXPECT_NEAR(c->normal.x(), -1, 1e-14);
+  EXPECT_NEAR((c->point - Vec3(1, 0, 2)).norm(), 0, 1e-14);
+  EXPECT_FALSE(w.contact(Vec3(0.5, 0, 2), 0.3));
+  EXPECT_FALSE(w.contact(Vec3(0.8, 0, 6), 0.3)) << "beyond the axial extent";
+}
+
+TEST(UnitWalls, ConeInnerSurface) {
+  // Funnel with a 45 degree half angle: wall points satisfy rho = s.
+  const real a = pi / 4;
+  const Wall w("funnel", ConeGeometry{Vec3::Zero(), Vec3::UnitZ(), a, 0.1, 3}, 0);
+  // Point on the axis side of the wall at s = 2, rho = 1.5: distance to the wall line
+  // = (2 - 1.5) sin(45) = 0.3536.
+  const real r = 0.4;
+  const auto c = w.contact(Vec3(1.5, 0, 2), r);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(c->overlap, r - 0.5 * std::sin(a), 1e-12);
+  EXPECT_NEAR(c->normal.dot(Vec3(-1, 0, 1).normalized()), 1, 1e-12);
+  EXPECT_NEAR(c->point.x(), c->point.z(), 1e-12) << "contact point on the cone";
+  EXPECT_FALSE(w.contact(Vec3(0.2, 0, 2), r));
+}
+
+TEST(UnitWalls, SinusoidalMotionVelocityIsTheDerivative) {
+  WallMotion m;
+  m.kind = WallMotion::Kind::sinusoidal;
+  m.axis = Vec3::UnitZ();
+  m.amplitude = 0.2e-3;
+  m.frequency = 60;
+  Wall w("floor", PlaneGeometry{}, 0, m);
+  const real dt = 1e-7;
+  w.advance(0.0, 1e-3);
+  const real z1 = w.displacement().z();
+  const real v = w.velocity().z();
+  w.advance(1e-3, dt);
+  EXPECT_NEAR((w.displacement().z() - z1) / dt, v, 1e-4 * 2 * pi * 60 * 0.2e-3);
+  EXPECT_NEAR(std::abs(v), 0.2e-3 * 2 * pi * 60 * std::abs(std::cos(2 * pi * 60 * 1e-3)), 1e-12);
+}
+
+TEST(UnitWalls, OverlappingWallsAreRejected) {
+  test::Scene scene;
+  Material m;
+  scene.materials.add(m);
+  scene.finalize();
+  scene.system->add_sphere(Vec3(0, 0, 0.5), 0.1, 0);
+  std::vector<Wall> walls;
+  walls.emplace_back("bottom", PlaneGeometry{Vec3(0, 0, 1), Vec3::UnitZ()}, 0);
+  walls.emplace_back("top", PlaneGeometry{Vec3(0, 0, 0.5), -Vec3::UnitZ()}, 0);
+  SimulationSettings s;
+  Simulation sim(*scene.system, std::move(walls), s);
+  try {
+    sim.setup();
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VerificationWalls, ServoPlateHoldsTargetStress) {
+  test::Scene scene;
+  Material m;
+  m.name = "grain";
+  m.normal_stiffness = 2e4;
+  m.tangential_stiffness = 2e4;
+  m.restitution = 0.3;
+  m.friction = 0.3;
+  scene.materials.add(m);
+  scene.finalize();
+  const real side = 0.01;
+  LatticeInsertion how;
+  how.count = 200;
+  insert_spheres(*scene.system, {Vec3::Zero(), Vec3(side, side, 0.03)}, how, 0.9e-3, 1.0e-3, 0);
+  std::vector<Wall> walls = make_box(side, side, 0.04, 0, false);
+  WallMotion servo;
+  servo.kind = WallMotion::Kind::servo;
+  servo.axis = -Vec3::UnitZ();  // moves down into the bed
+  servo.target_stress = 2000;   // Pa
+  servo.area = side * side;
+  servo.servo_gain = 4e-5;      // m/(s Pa)
+  servo.max_speed = 0.1;
+  walls.emplace_back("plunger", PlaneGeometry{Vec3(0, 0, 0.032), -Vec3::UnitZ()}, 0, servo);
+  SimulationSettings s;
+  s.time_step = 5e-6;
+  Simulation sim(*scene.system, std::move(walls), s);
+  sim.run(60000);
+  const Wall& plunger = sim.walls().back();
+  real mean = 0;
+  const int samples = 200;
+  for (int k = 0; k < samples; ++k) {
+    sim.run(50);
+    mean += plunger.normal_stress() / samples;
+  }
+  EXPECT_NEAR(mean / servo.target_stress, 1, 0.02);
+}
+
+}  // namespace
+}  // namespace dem
