@@ -104,7 +104,15 @@ int main(int argc, char** argv) {
     }
     if (!context.parameter_file.empty()) anode::read_parameter_file(prm, context.parameter_file);
     for (const auto& o : overrides) anode::apply_override(prm, o);
-    return command->run(prm, context);
+    try {
+      return command->run(prm, context);
+    } catch (const dem::InputError& e) {
+      // The scene built from the file is invalid: say which file it came from.
+      const std::string from = context.parameter_file.empty()
+                                   ? std::string("embedded defaults")
+                                   : context.parameter_file;
+      throw dem::InputError(from + ": " + e.what());
+    }
   } catch (const dem::InputError& e) {
     if (root) std::cerr << "anode " << command->name << ": error: " << e.what() << '\n';
     return 2;

@@ -7,3 +7,4 @@ add_library(coupling
 target_include_directories(coupling PUBLIC include)
 target_link_libraries(coupling dem fem)  # plain signature: deal_ii_setup_target uses it
 deal_ii_setup_target(coupling)
+target_compile_options(coupling PRIVATE -Wall -Wextra)

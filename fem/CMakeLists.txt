@@ -11,3 +11,4 @@ deal_ii_setup_target(fem)
 # dependents (coupling, apps, tests) need them too. Compile flags and the library propagate
 # already (PUBLIC options, plain-signature link).
 target_include_directories(fem SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
+target_compile_options(fem PRIVATE -Wall -Wextra)

@@ -2,7 +2,10 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <boost/property_tree/json_parser.hpp>
+#include <boost/property_tree/ptree.hpp>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
@@ -26,12 +29,48 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }
 }  // namespace
 
+// JSON: walk the tree ourselves so that an error names the entry ("Particles/count"), which
+// deal.II's own JSON reader does not.
+void read_json(dealii::ParameterHandler& prm, const std::string& path, std::istream& in) {
+  boost::property_tree::ptree tree;
+  try {
+    boost::property_tree::read_json(in, tree);
+  } catch (const boost::property_tree::json_parser_error& e) {
+    throw dem::InputError(path + ":" + std::to_string(e.line()) + ": not valid JSON: " + e.message());
+  }
+  std::function<void(const boost::property_tree::ptree&, const std::string&)> walk =
+      [&](const boost::property_tree::ptree& node, const std::string& where) {
+        for (const auto& [key, child] : node) {
+          const std::string name = where.empty() ? key : where + "/" + key;
+          // deal.II's JSON layout may wrap values as {"value": ...}; accept both.
+          const bool leaf = child.empty() || (child.size() == 1 && child.count("value") == 1);
+          if (!leaf) {
+            try {
+              prm.enter_subsection(key);
+            } catch (const dealii::ExceptionBase&) {
+              throw dem::InputError(path + ": unknown section '" + name + "'");
+            }
+            walk(child, name);
+            prm.leave_subsection();
+            continue;
+          }
+          const std::string value = child.empty() ? child.data() : child.get<std::string>("value");
+          try {
+            prm.set(key, value);
+          } catch (const dealii::ExceptionBase& e) {
+            throw dem::InputError(path + ": entry '" + name + "': " + one_line(e));
+          }
+        }
+      };
+  walk(tree, "");
+}
+
 void read_parameter_file(dealii::ParameterHandler& prm, const std::string& path) {
   std::ifstream in(path);
   if (!in) throw dem::InputError(path + ": cannot open the parameter file");
   try {
     if (ends_with(path, ".json"))
-      prm.parse_input_from_json(in, false);
+      read_json(prm, path, in);
     else
       prm.parse_input(path, "", false, false);
   } catch (const dealii::ExceptionBase& e) {
@@ -43,6 +82,8 @@ void read_parameter_file(dealii::ParameterHandler& prm, const std::string& path)
     else
       msg = path + ": " + msg;
     throw dem::InputError(msg);
+  } catch (const dem::InputError&) {
+    throw;
   } catch (const std::exception& e) {
     throw dem::InputError(path + ": " + e.what());
   }

@@ -73,7 +73,8 @@ dem::ContactModelChoice read_contact(ParameterHandler& prm) {
 
 void declare_time(ParameterHandler& prm, double time_step, double duration) {
   prm.enter_subsection("Time");
-  declare_real(prm, "time_step_s", time_step, 1e-12, 1, "Time step [s].");
+  declare_real(prm, "time_step_s", time_step, 0, 1,
+               "Time step [s]; 0 = automatic: 0.1 x the critical step (see time_step_safety).");
   declare_real(prm, "duration_s", duration, 0, 1e6, "Simulated time [s].");
   declare_real(prm, "time_step_safety", 0.2, 1e-3, 1,
                "The run is refused if time_step_s exceeds this fraction of the critical step "

@@ -64,7 +64,7 @@ void declare(ParameterHandler& prm) {
   wall.friction = 0.27;
   declare_material(prm, "Wall material", wall);
   declare_contact(prm);
-  declare_time(prm, 2e-5, 0.25);
+  declare_time(prm, 0, 0.25);
   prm.enter_subsection("Random");
   declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the insertion jitter and clump shapes.");
   prm.leave_subsection();
@@ -171,7 +171,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                      sim.walls()[floor].force.z(), weight, double(sim.neighbors().n_builds())});
   };
 
-  const double dt = settings.time_step;
+  const double dt = sim.settings().time_step;  // after setup: the automatic step is resolved
+  dir.record("time_step_s", dt);
   const std::uint64_t end_step = std::uint64_t(std::llround(duration / dt));
   const std::uint64_t snapshot_every =
       out.snapshot_interval > 0 ? std::max<std::uint64_t>(1, std::llround(out.snapshot_interval / dt)) : 0;

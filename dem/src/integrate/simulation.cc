@@ -167,6 +167,7 @@ void Simulation::validate_scene() {
                      "the insertion region and the recipe)");
   if (!system_.materials().finalized())
     throw std::logic_error("MaterialTable::finalize() must be called before Simulation::setup()");
+  if (settings_.time_step == 0) settings_.time_step = settings_.auto_time_step_fraction * critical_time_step();
   const real dt = settings_.time_step;
   if (!(dt > 0) || !std::isfinite(dt))
     throw InputError(cat("time_step = ", dt, " s must be > 0"));

@@ -1,0 +1,171 @@
+// The `anode` command line as a user meets it: help, parameter templates, bad input, and a real
+// run whose VTK output is read back with VTK's own XML reader (what ParaView uses).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs the anode binary with `args`; stdout and stderr captured separately.
+Result anode(const std::string& args) {
+  const char* binary = std::getenv("ANODE_BINARY");
+  EXPECT_NE(binary, nullptr) << "ANODE_BINARY is not set (run through ctest)";
+  // Each test process (ctest runs them in parallel) captures into files of its own.
+  static int call = 0;
+  const fs::path dir = fs::temp_directory_path() /
+                       ("anode_cli_" + std::to_string(::getpid()) + "_" + std::to_string(call++));
+  fs::create_directories(dir);
+  const std::string cmd = std::string(binary ? binary : "anode") + " " + args + " > " +
+                          (dir / "out.txt").string() + " 2> " + (dir / "err.txt").string();
+  const int status = std::system(cmd.c_str());
+  Result r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out.txt"), slurp(dir / "err.txt")};
+  fs::remove_all(dir);
+  return r;
+}
+
+std::vector<std::string> command_names() {
+  const Result r = anode("--help");
+  std::vector<std::string> names;
+  bool in_list = false;
+  std::istringstream s(r.out);
+  for (std::string line; std::getline(s, line);) {
+    if (line == "commands:") {
+      in_list = true;
+      continue;
+    }
+    if (in_list && line.rfind("  ", 0) == 0) {
+      std::istringstream l(line);
+      std::string name;
+      l >> name;
+      names.push_back(name);
+    } else if (in_list) {
+      break;
+    }
+  }
+  return names;
+}
+
+fs::path write_file(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / "anode_cli" / name;
+  fs::create_directories(p.parent_path());
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(UnitCommandLine, HelpListsCommandsAndEachHasHelpAndTemplate) {
+  const auto names = command_names();
+  ASSERT_FALSE(names.empty());
+  EXPECT_NE(std::find(names.begin(), names.end(), "pour"), names.end());
+  for (const auto& name : names) {
+    const Result help = anode(name + " --help");
+    EXPECT_EQ(help.code, 0) << name;
+    EXPECT_NE(help.out.find("usage: anode " + name), std::string::npos) << name;
+    const Result prm = anode(name + " --print-parameters");
+    EXPECT_EQ(prm.code, 0) << name;
+    EXPECT_NE(prm.out.find("subsection Output"), std::string::npos) << name << "\n" << prm.out;
+    EXPECT_NE(prm.out.find("set directory"), std::string::npos) << name;
+    const Result json = anode(name + " --print-parameters json");
+    EXPECT_EQ(json.code, 0) << name;
+    EXPECT_EQ(json.out.find_first_not_of(" \n"), json.out.find('{')) << name;
+  }
+  EXPECT_EQ(anode("no-such-command").code, 2);
+}
+
+// A malformed file must give one line naming the file and the entry, exit code 2, and leave
+// no output behind.
+void expect_rejected(const std::string& file_name, const std::string& text,
+                     const std::string& entry) {
+  const fs::path out = fs::temp_directory_path() / "anode_cli" / ("out_" + file_name);
+  fs::remove_all(out);
+  const fs::path prm = write_file(file_name, text);
+  const Result r = anode("pour " + prm.string() + " --out " + out.string() + " --quiet");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find(prm.filename().string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(entry), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line:\n" << r.err;
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be written for bad input";
+}
+
+TEST(UnitCommandLine, UnknownEntryIsRejected) {
+  expect_rejected("unknown.prm", "subsection Particles\n  set colour = red\nend\n", "colour");
+}
+TEST(UnitCommandLine, BadNumberIsRejected) {
+  expect_rejected("bad_number.prm", "subsection Particles\n  set count = many\nend\n", "count");
+}
+TEST(UnitCommandLine, OutOfRangeIsRejected) {
+  expect_rejected("range.prm", "subsection Particle material\n  set restitution = 1.5\nend\n",
+                  "restitution");
+}
+TEST(UnitCommandLine, BadJsonValueIsRejected) {
+  expect_rejected("bad.json", R"({"Particle material": {"friction": "-3"}})", "friction");
+}
+TEST(UnitCommandLine, TimeStepAboveCriticalIsRejectedBeforeWriting) {
+  expect_rejected("dt.prm", "subsection Time\n  set time_step_s = 1e-3\nend\n", "time_step");
+}
+
+TEST(VerificationCommandLine, PourRunWritesReadableVtkAndRunRecord) {
+  const fs::path out = fs::temp_directory_path() / "anode_cli" / "pour_run";
+  fs::remove_all(out);
+  const Result r = anode(
+      "pour --quiet --out " + out.string() +
+      " --set Particles/count=200 --set Time/duration_s=0.02 --set Output/snapshot_interval_s=0.01"
+      " --set Particles/diameter_ratio=1.5 --set Time/time_step_s=0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string run = slurp(out / "run.json");
+  for (const char* key : {"\"status\": \"complete\"", "\"git_revision\"", "\"seed\": 1",
+                          "\"threads\"", "\"wall_time_s\"", "\"inputs\""})
+    EXPECT_NE(run.find(key), std::string::npos) << key;
+  EXPECT_TRUE(fs::exists(out / "spheres.pvd"));
+  EXPECT_TRUE(fs::exists(out / "state.h5"));
+
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName((out / "spheres_0002.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_EQ(grid->GetNumberOfPoints(), 200);
+  vtkDataArray* radius = grid->GetPointData()->GetArray("radius");
+  ASSERT_NE(radius, nullptr);
+  double range[2];
+  radius->GetRange(range);
+  EXPECT_GE(range[0], 1e-3 / 1.5 - 1e-12);  // diameters in [2/1.5, 2] mm
+  EXPECT_LE(range[1], 1e-3 + 1e-12);
+  for (const char* name : {"velocity", "body_id", "coordination", "material"})
+    EXPECT_NE(grid->GetPointData()->GetArray(name), nullptr) << name;
+
+  auto contacts = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  contacts->SetFileName((out / "contacts.vtu").c_str());
+  contacts->Update();
+  EXPECT_GT(contacts->GetOutput()->GetNumberOfCells(), 0);
+  EXPECT_NE(contacts->GetOutput()->GetCellData()->GetArray("normal_force"), nullptr);
+}
+
+}  // namespace
