@@ -168,7 +168,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   };
   auto record = [&] {
     history.add_row({sim.time(), system.kinetic_energy(), double(sim.contacts().size()),
-                     sim.walls()[floor].force.z(), weight, double(sim.neighbors().n_builds())});
+                     -sim.walls()[floor].force.z(), weight, double(sim.neighbors().n_builds())});
   };
 
   const double dt = sim.settings().time_step;  // after setup: the automatic step is resolved
@@ -209,7 +209,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::io::save_checkpoint(sim, dir.file("state.h5"));
   history.write(dir.file("history.csv"), {"anode pour: time series of the settling bed"});
 
-  const double floor_force = sim.walls()[floor].force.z();
+  const double floor_force = -sim.walls()[floor].force.z();  // load the bed puts on the floor
   const auto contacts = sim.contacts();
   dir.record("final_kinetic_energy_J", system.kinetic_energy());
   dir.record("final_contacts", contacts.size());
@@ -222,8 +222,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::cout << std::setprecision(5) << "anode pour: " << system.n_bodies() << " bodies ("
             << system.n_spheres() << " spheres), t = " << sim.time() << " s, "
             << contacts.size() << " contacts, kinetic energy " << system.kinetic_energy()
-            << " J\n  floor force " << floor_force << " N, bed weight " << weight
-            << " N (ratio " << floor_force / weight << ")\n  output: " << dir.path().string()
+            << " J\n  floor load " << floor_force << " N, bed weight " << weight
+            << " N (ratio " << floor_force / weight
+            << "; below 1 by the weight the side walls carry through friction)\n  output: "
+            << dir.path().string()
             << '\n';
   return 0;
 }
