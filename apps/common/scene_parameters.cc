@@ -81,6 +81,9 @@ void declare_time(ParameterHandler& prm, double time_step, double duration) {
                "(linear: 2 sqrt(m*/k) of the lightest body and stiffest contact, eq 3.12; "
                "Hertz: Rayleigh step).");
   declare_real(prm, "gravity_m_s2", 9.81, 0, 1e4, "Gravity, acting along -z [m/s^2].");
+  declare_real(prm, "density_scale", 1, 1e-6, 1e12,
+               "Multiplies all particle densities (mass scaling for quasi-static runs: a larger "
+               "critical step at the price of inertia; recorded in run.json). 1 = real masses.");
   declare_real(prm, "neighbor_skin_mm", 0, 0, 1e3,
                "Verlet skin [mm]; 0 = half the smallest sphere radius.");
   prm.leave_subsection();

@@ -111,7 +111,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::vector<dem::Wall> walls = container == "box"
                                      ? dem::make_box(width, depth, height, wall_material, false)
                                      : dem::make_cylinder(diameter, height, wall_material);
-  dem::ParticleSystem system(materials);
+  prm.enter_subsection("Time");
+  const double density_scale = prm.get_double("density_scale");
+  prm.leave_subsection();
+  dem::ParticleSystem system(materials, density_scale);
   dem::LatticeInsertion how;
   how.count = count;
   how.seed = seed;
@@ -158,6 +161,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
 
   dem::io::CsvTable history({"time_s", "kinetic_energy_J", "contacts", "floor_force_N",
                              "weight_N", "neighbor_builds"});
+  // Force exerted by the bed on every wall (and the normal stress where an area is defined).
+  std::vector<std::string> wall_columns = {"time_s"};
+  for (const auto& w : sim.walls())
+    for (const char* c : {"_fx_N", "_fy_N", "_fz_N"}) wall_columns.push_back(w.name() + c);
+  dem::io::CsvTable wall_history(wall_columns);
   dem::io::PvdSeries series(dir.file("spheres.pvd"));
   int snapshot = 0;
   auto write_snapshot = [&] {
@@ -167,6 +175,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     series.add(sim.time(), dir.file(name));
   };
   auto record = [&] {
+    std::vector<double> wall_row = {sim.time()};
+    for (const auto& w : sim.walls()) wall_row.insert(wall_row.end(), {w.force.x(), w.force.y(), w.force.z()});
+    wall_history.add_row(wall_row);
     history.add_row({sim.time(), system.kinetic_energy(), double(sim.contacts().size()),
                      -sim.walls()[floor].force.z(), weight, double(sim.neighbors().n_builds())});
   };
@@ -198,6 +209,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     // The last good checkpoint (if any) stays; record what happened.
     progress.finish();
     history.write(dir.file("history.csv"));
+    wall_history.write(dir.file("walls.csv"));
     dir.fail(e.what());
     throw;
   }
@@ -208,6 +220,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (clumps) dem::io::write_clumps_vtu(sim, dir.file("clumps.vtu"));
   dem::io::save_checkpoint(sim, dir.file("state.h5"));
   history.write(dir.file("history.csv"), {"anode pour: time series of the settling bed"});
+  wall_history.write(dir.file("walls.csv"), {"force exerted by the particles on each wall [N]"});
 
   const double floor_force = -sim.walls()[floor].force.z();  // load the bed puts on the floor
   const auto contacts = sim.contacts();
@@ -216,7 +229,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.record("floor_force_N", floor_force);
   dir.record("bed_weight_N", weight);
   dir.record("neighbor_builds", sim.neighbors().n_builds());
-  for (const char* f : {"spheres.pvd", "contacts.vtu", "state.h5", "history.csv"}) dir.add_output(f);
+  for (const char* f : {"spheres.pvd", "contacts.vtu", "state.h5", "history.csv", "walls.csv"})
+    dir.add_output(f);
   dir.finish();
 
   std::cout << std::setprecision(5) << "anode pour: " << system.n_bodies() << " bodies ("

@@ -248,3 +248,23 @@ TEST(VerificationChungOoi, Test7OppositeSpins) {
 
 }  // namespace
 }  // namespace dem
+
+namespace dem {
+namespace {
+// Two-sphere head-on collision with the damped Hertz law: restitution e_out = e_in.
+TEST(VerificationChungOoi, HertzTwoSphereRestitution) {
+  for (const real e : {0.3, 0.5, 0.8}) {
+    test::Scene scene;
+    scene.materials.add(test::elastic_material("ball", 4.8e10, 0.2, 2800, e, 0.35));
+    scene.finalize();
+    const real R = 0.01, v = 1.0;
+    scene.system->add_sphere(Vec3(-R - 1e-7, 0, 0), R, 0, Vec3(v, 0, 0));
+    scene.system->add_sphere(Vec3(R + 1e-7, 0, 0), R, 0, Vec3(-v, 0, 0));
+    const Hertz ref(4.8e10 / (2 * (1 - 0.04)), R / 2, 2800 * sphere_volume(R) / 2, 2 * v);
+    Simulation sim(*scene.system, {}, hertz_settings(ref.contact_time / 500));
+    const ImpactResult r = run_impact(sim, 20 * ref.contact_time);
+    EXPECT_NEAR(-r.velocity_after.x() / v, e, 0.005) << e;
+  }
+}
+}  // namespace
+}  // namespace dem

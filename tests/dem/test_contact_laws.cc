@@ -136,3 +136,31 @@ TEST(UnitContactLaw, ParseNames) {
 
 }  // namespace
 }  // namespace dem
+
+namespace dem {
+namespace {
+TEST(UnitContactLaw, PairwiseModelOverrideSelectsHertzForOnePair) {
+  MaterialTable t;
+  Material a;
+  a.name = "a";
+  a.youngs_modulus = 1e9;
+  Material b = a;
+  b.name = "b";
+  t.add(a);
+  t.add(b);
+  PairOverride o{"a", "b", {}, {}, {}, {}, {}};
+  o.normal_model = NormalModel::hertz;
+  t.add_override(o);
+  t.finalize();
+  ASSERT_TRUE(t.has_pairwise_models());
+  const PairwiseContactLaw<false> law{NormalModel::linear};
+  ContactGeometry g{Vec3::UnitZ(), 1e-6, 1e-3, 1e-5};
+  ContactKinematics k{Vec3::Zero(), Vec3::Zero(), 1e-7};
+  real h[3] = {0, 0, 0};
+  const real hertz = law(g, k, t.pair(0, 1), h).normal_force;
+  const real linear = law(g, k, t.pair(0, 0), h).normal_force;
+  EXPECT_NEAR(hertz, four_thirds * t.pair(0, 1).effective_modulus * std::sqrt(1e-3) * std::pow(1e-6, 1.5), 1e-12);
+  EXPECT_NEAR(linear, t.pair(0, 0).normal_stiffness * 1e-6, 1e-15);
+}
+}  // namespace
+}  // namespace dem

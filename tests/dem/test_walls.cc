@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "dem/particles/insertion.h"
 #include "dem/scenes/container.h"
@@ -131,5 +132,39 @@ TEST(VerificationWalls, ServoPlateHoldsTargetStress) {
   EXPECT_NEAR(mean / servo.target_stress, 1, 0.02);
 }
 
+}  // namespace
+}  // namespace dem
+
+namespace dem {
+namespace {
+TEST(UnitBadInput, EmptySceneZeroMassAndNaNAreReported) {
+  test::Scene scene;
+  scene.materials.add(Material{});
+  scene.finalize();
+  {
+    Simulation empty(*scene.system, {}, SimulationSettings{});
+    try {
+      empty.setup();
+      FAIL();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(scene.system->add_sphere(Vec3::Zero(), 0.0, 0), InputError);  // zero mass
+  for (int k = 0; k < 4; ++k) scene.system->add_sphere(Vec3(0.003 * k, 0, 0), 1e-3, 0);
+  SimulationSettings s;
+  s.gravity = Vec3::Zero();
+  s.check_interval = 1;
+  Simulation sim(*scene.system, {}, s);
+  sim.run(3);
+  scene.system->spheres.velocity[2].x() = std::nan("");
+  try {
+    sim.step();
+    FAIL() << "a NaN state must stop the run";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("sphere 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step 4"), std::string::npos) << e.what();
+  }
+}
 }  // namespace
 }  // namespace dem

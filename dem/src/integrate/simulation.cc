@@ -28,19 +28,25 @@ int thread_id() {
 #endif
 }
 
-// Dispatches a call on the contact law chosen at setup (static in the hot loop, style G3).
+// Calls f with the contact law chosen at setup, as a value whose operator() evaluates a contact
+// (static dispatch in the hot loop, style G3). Pairwise model overrides take the branching law.
 template <class F>
-void with_law(const ContactModelChoice& c, F&& f) {
-  if (c.normal == NormalModel::linear) {
+void with_law(const ContactModelChoice& c, const MaterialTable& materials, F&& f) {
+  if (materials.has_pairwise_models()) {
     if (c.rolling)
-      f(ContactLaw<LinearSpringDashpot, true>{});
+      f(PairwiseContactLaw<true>{c.normal});
     else
-      f(ContactLaw<LinearSpringDashpot, false>{});
-  } else {
+      f(PairwiseContactLaw<false>{c.normal});
+  } else if (c.normal == NormalModel::hertz) {
     if (c.rolling)
       f(ContactLaw<HertzMindlin, true>{});
     else
       f(ContactLaw<HertzMindlin, false>{});
+  } else {
+    if (c.rolling)
+      f(ContactLaw<LinearSpringDashpot, true>{});
+    else
+      f(ContactLaw<LinearSpringDashpot, false>{});
   }
 }
 
@@ -122,23 +128,31 @@ Simulation::Simulation(ParticleSystem& system, std::vector<Wall> walls,
 
 real Simulation::critical_time_step() const {
   const MaterialTable& m = system_.materials();
-  if (settings_.contact.normal == NormalModel::linear) {
+  bool uses_linear = settings_.contact.normal == NormalModel::linear;
+  bool uses_hertz = settings_.contact.normal == NormalModel::hertz;
+  for (std::size_t a = 0; a < m.size(); ++a)
+    for (std::size_t b = 0; b < m.size(); ++b) {
+      uses_linear |= m.pair(a, b).normal_model == NormalModel::linear;
+      uses_hertz |= m.pair(a, b).normal_model == NormalModel::hertz;
+    }
+  real dt = 1e300;
+  if (uses_linear) {
     real k_max = 0;
     for (std::size_t a = 0; a < m.size(); ++a)
       for (std::size_t b = 0; b < m.size(); ++b)
         k_max = std::max({k_max, m.pair(a, b).normal_stiffness, m.pair(a, b).tangential_stiffness});
     // Two bodies of the smallest contact mass: omega^2 = k / m*, m* = m/2; dt_crit = 2/omega.
-    return 2 * std::sqrt(0.5 * system_.smallest_contact_mass() / k_max);
+    dt = 2 * std::sqrt(0.5 * system_.smallest_contact_mass() / k_max);
   }
-  // Rayleigh step of the particle materials (walls are geometry; their modulus may be huge).
-  const SphereArrays& s = system_.spheres;
-  real dt = 1e300;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const Material& mat = m[s.material[i]];
-    const real r_min = s.radius[i];
-    const real rho = mat.density * system_.density_scale();
-    dt = std::min(dt, pi * r_min * std::sqrt(rho / mat.shear_modulus()) /
-                          (0.1631 * mat.poisson_ratio + 0.8766));
+  if (uses_hertz) {
+    // Rayleigh step of the particle materials (walls are geometry; their modulus may be huge).
+    const SphereArrays& s = system_.spheres;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const Material& mat = m[s.material[i]];
+      const real rho = mat.density * system_.density_scale();
+      dt = std::min(dt, pi * s.radius[i] * std::sqrt(rho / mat.shear_modulus()) /
+                            (0.1631 * mat.poisson_ratio + 0.8766));
+    }
   }
   return dt;
 }
@@ -256,7 +270,7 @@ void Simulation::run(std::size_t n, const std::function<void(const Simulation&)>
 }
 
 void Simulation::compute_forces() {
-  with_law(settings_.contact, [&](auto law) { contact_forces<decltype(law)>(); });
+  with_law(settings_.contact, system_.materials(), [&](auto law) { contact_forces(law); });
   // Clumps: sum member forces and moments about the centre of mass (thesis eqs 5.10-5.11).
   SphereArrays& s = system_.spheres;
   ClumpArrays& c = system_.clumps;
@@ -279,7 +293,7 @@ void Simulation::compute_forces() {
 }
 
 template <class Law>
-void Simulation::contact_forces() {
+void Simulation::contact_forces(const Law& law) {
   SphereArrays& s = system_.spheres;
   const MaterialTable& materials = system_.materials();
   NeighborList& nl = *neighbors_;
@@ -326,7 +340,7 @@ void Simulation::contact_forces() {
         continue;
       }
       const PairParameters& pp = materials.pair(s.material[i], s.material[j]);
-      const ContactForce cf = Law::evaluate(st.geometry, st.kinematics, pp, h);
+      const ContactForce cf = law(st.geometry, st.kinematics, pp, h);
       const Vec3 n_cross_f = st.geometry.normal.cross(cf.force);
       force[i] += cf.force;
       force[j] -= cf.force;
@@ -352,7 +366,7 @@ void Simulation::contact_forces() {
           continue;
         }
         const PairParameters& pp = materials.pair(s.material[i], wall_material);
-        const ContactForce cf = Law::evaluate(st.geometry, st.kinematics, pp, h);
+        const ContactForce cf = law(st.geometry, st.kinematics, pp, h);
         force[i] += cf.force;
         torque[i] += cf.rolling_torque + (st.point - s.position[i]).cross(cf.force);
         wall_force -= cf.force;
@@ -390,17 +404,15 @@ std::vector<ContactRecord> Simulation::contacts() const {
   const MaterialTable& materials = system_.materials();
   const NeighborList& nl = *neighbors_;
   const std::size_t hs = nl.history_size();
-  with_law(settings_.contact, [&](auto law) {
-    using Law = decltype(law);
+  with_law(settings_.contact, materials, [&](auto law) {
     std::vector<real> scratch(hs);
     for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
       const index_t i = nl.first()[p], j = nl.second()[p];
       PairState st;
       if (!pair_state(s, i, j, 0.0, st)) continue;
       std::copy_n(&nl.history()[p * hs], hs, scratch.data());
-      const ContactForce cf = Law::evaluate(st.geometry, st.kinematics,
-                                            materials.pair(s.material[i], s.material[j]),
-                                            scratch.data());
+      const ContactForce cf = law(st.geometry, st.kinematics,
+                                  materials.pair(s.material[i], s.material[j]), scratch.data());
       const Vec3 n = st.geometry.normal;
       out.push_back({i, std::int64_t(j), s.position[j] + (s.radius[j] - 0.5 * st.geometry.overlap) * n,
                      n, st.geometry.overlap,
@@ -414,9 +426,9 @@ std::vector<ContactRecord> Simulation::contacts() const {
         WallState st;
         if (!wall_state(s, walls_[w], i, 0.0, st)) continue;
         std::copy_n(&nl.wall_history(w)[k * hs], hs, scratch.data());
-        const ContactForce cf =
-            Law::evaluate(st.geometry, st.kinematics,
-                          materials.pair(s.material[i], walls_[w].material()), scratch.data());
+        const ContactForce cf = law(st.geometry, st.kinematics,
+                                    materials.pair(s.material[i], walls_[w].material()),
+                                    scratch.data());
         const Vec3 n = st.geometry.normal;
         out.push_back({i, -1 - std::int64_t(w), st.point, n, st.geometry.overlap,
                        std::sqrt(st.geometry.effective_radius * st.geometry.overlap),
@@ -442,8 +454,11 @@ real Simulation::elastic_energy() const {
   const auto& s = system_.spheres;
   const NeighborList& nl = *neighbors_;
   const std::size_t hs = nl.history_size();
+  auto model_of = [&](const PairParameters& p) {
+    return p.normal_model == NormalModel::pair_default ? settings_.contact.normal : p.normal_model;
+  };
   auto spring = [&](const PairParameters& p, real overlap, const real* h) {
-    if (settings_.contact.normal == NormalModel::linear) {
+    if (model_of(p) == NormalModel::linear) {
       const Vec3 xi(h[0], h[1], h[2]);
       return 0.5 * p.normal_stiffness * overlap * overlap +
              0.5 * p.tangential_stiffness * xi.squaredNorm();
@@ -456,7 +471,7 @@ real Simulation::elastic_energy() const {
     if (!pair_state(s, i, j, 0.0, st)) continue;
     const auto& pp = materials.pair(s.material[i], s.material[j]);
     e += spring(pp, st.geometry.overlap, &nl.history()[p * hs]);
-    if (settings_.contact.normal == NormalModel::hertz)
+    if (model_of(pp) == NormalModel::hertz)
       e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
            std::pow(st.geometry.overlap, 2.5);
   }
@@ -467,7 +482,7 @@ real Simulation::elastic_energy() const {
       if (!wall_state(s, walls_[w], candidates[k], 0.0, st)) continue;
       const auto& pp = materials.pair(s.material[candidates[k]], walls_[w].material());
       e += spring(pp, st.geometry.overlap, &nl.wall_history(w)[k * hs]);
-      if (settings_.contact.normal == NormalModel::hertz)
+      if (model_of(pp) == NormalModel::hertz)
         e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
              std::pow(st.geometry.overlap, 2.5);
     }

@@ -32,6 +32,12 @@ void Material::validate() const {
   check_range(name, "tangential_damping_ratio", tangential_damping_ratio, 0, 10);
 }
 
+bool MaterialTable::has_pairwise_models() const {
+  for (const auto& p : pairs_)
+    if (p.normal_model != NormalModel::pair_default) return true;
+  return false;
+}
+
 real linear_damping_factor(real e) {
   if (e >= 1) return 0;
   const real l = std::log(e);
@@ -96,6 +102,7 @@ void MaterialTable::finalize() {
       if (o.rolling_friction) p->rolling_friction = *o.rolling_friction;
       if (o.normal_stiffness) p->normal_stiffness = *o.normal_stiffness;
       if (o.tangential_stiffness) p->tangential_stiffness = *o.tangential_stiffness;
+      if (o.normal_model) p->normal_model = *o.normal_model;
     }
     if (o.friction && (*o.friction < 0 || *o.friction > 10))
       throw InputError(cat("pair ", o.material_a, "-", o.material_b, ": friction = ", *o.friction,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dem/contact/contact_geometry.h"
+#include "dem/contact/normal_model_kind.h"
 #include "dem/contact/normal_models.h"
 #include "dem/contact/rolling_model.h"
 #include "dem/contact/tangential_model.h"
@@ -17,6 +18,10 @@ struct ContactLaw {
   static constexpr std::size_t history_size = CoulombTangential::history_size;
 
   /// Evaluates the contact; `history` holds history_size doubles owned by this contact.
+  ContactForce operator()(const ContactGeometry& g, const ContactKinematics& k,
+                          const PairParameters& p, real* history) const {
+    return evaluate(g, k, p, history);
+  }
   static ContactForce evaluate(const ContactGeometry& g, const ContactKinematics& k,
                                const PairParameters& p, real* history) {
     ContactForce out;
@@ -35,9 +40,8 @@ struct ContactLaw {
   }
 };
 
-/// The laws selectable by name.
-enum class NormalModel { linear, hertz };
-
+/// The simulation-wide choice: the default normal model (a material pair may override it, see
+/// PairOverride::normal_model) and whether rolling resistance is evaluated.
 struct ContactModelChoice {
   NormalModel normal = NormalModel::linear;
   bool rolling = false;
@@ -46,6 +50,21 @@ struct ContactModelChoice {
   static NormalModel parse_normal(const std::string& name);
   static std::vector<std::string> normal_names() { return {"linear", "hertz"}; }
   std::string describe() const;
+};
+
+/// Evaluates whichever normal model each material pair selected (the pair's own, or the
+/// default): one predictable branch per contact, used only when pairs differ.
+template <bool with_rolling>
+struct PairwiseContactLaw {
+  static constexpr std::size_t history_size = CoulombTangential::history_size;
+  NormalModel default_model;
+  ContactForce operator()(const ContactGeometry& g, const ContactKinematics& k,
+                          const PairParameters& p, real* history) const {
+    const NormalModel m = p.normal_model == NormalModel::pair_default ? default_model : p.normal_model;
+    if (m == NormalModel::hertz)
+      return ContactLaw<HertzMindlin, with_rolling>::evaluate(g, k, p, history);
+    return ContactLaw<LinearSpringDashpot, with_rolling>::evaluate(g, k, p, history);
+  }
 };
 
 }  // namespace dem

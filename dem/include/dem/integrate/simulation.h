@@ -91,7 +91,7 @@ class Simulation {
   void validate_scene();
   void compute_forces();
   template <class Law>
-  void contact_forces();
+  void contact_forces(const Law& law);
   void kick(real half_dt);
   void drift(real dt);
 

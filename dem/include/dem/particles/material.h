@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/contact/normal_model_kind.h"
 #include "dem/core/types.h"
 
 namespace dem {
@@ -43,6 +44,8 @@ struct PairParameters {
   /// Hertz law: c_n = hertz_damping * sqrt(S_n m*), hertz_damping = -2 sqrt(5/6) beta,
   /// beta = ln e / sqrt(ln^2 e + pi^2) (Tsuji-type damping).
   real hertz_damping;
+  /// Normal model of this pair (pair_default = the simulation's choice).
+  NormalModel normal_model = NormalModel::pair_default;
 };
 
 /// Named overrides of one material pair that beat the mixing rule (e.g. coke-wall friction).
@@ -50,6 +53,7 @@ struct PairOverride {
   std::string material_a, material_b;
   std::optional<real> friction, restitution, rolling_friction, normal_stiffness,
       tangential_stiffness;
+  std::optional<NormalModel> normal_model;  ///< e.g. Hertz for coke-wall, linear elsewhere
 };
 
 /// Table of PairParameters for every ordered material pair, built once.
@@ -68,6 +72,8 @@ class MaterialTable {
     return pairs_[a * materials_.size() + b];
   }
   bool finalized() const { return !pairs_.empty(); }
+  /// True if some pair overrides the normal model.
+  bool has_pairwise_models() const;
 
  private:
   std::vector<Material> materials_;

@@ -1,0 +1,8 @@
+#pragma once
+// Names of the normal contact models, kept apart so that materials can refer to them.
+namespace dem {
+
+/// `pair_default` marks a material pair that uses the simulation's default model.
+enum class NormalModel { linear, hertz, pair_default };
+
+}  // namespace dem
