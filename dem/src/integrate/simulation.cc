@@ -162,7 +162,7 @@ void Simulation::setup() {
   validate_scene();
   neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size());
   neighbors_->build(system_, walls_);
-  compute_forces();
+  compute_forces(0);
   ready_ = true;
 }
 
@@ -210,52 +210,52 @@ void Simulation::validate_scene() {
   }
 }
 
-void Simulation::kick(real half_dt) {
+// Phase 1 of a step, fused so that one parallel loop per body kind does it all: first half kick,
+// drift, member update and the displacement check of the Verlet list. Few synchronisation points
+// matter: on a busy machine each one waits for the slowest, possibly descheduled, thread.
+bool Simulation::kick_and_drift(real half_dt, real dt) {
   SphereArrays& s = system_.spheres;
-  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (s.clump[i] >= 0) continue;
-    s.velocity[i] += (half_dt / s.body_mass[i]) * s.force[i];
-    s.angular_velocity[i] += (half_dt * s.inverse_inertia[i]) * s.torque[i];
-  }
   ClumpArrays& c = system_.clumps;
-  const std::ptrdiff_t nc = std::ptrdiff_t(c.size());
-#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
-  for (std::ptrdiff_t k = 0; k < nc; ++k) {
-    c.velocity[k] += (half_dt / c.mass[k]) * c.force[k];
-    c.angular_momentum[k] += half_dt * c.torque[k];
+  const std::ptrdiff_t n = std::ptrdiff_t(s.size()), nc = std::ptrdiff_t(c.size());
+  const std::vector<Vec3>& reference = neighbors_->reference_positions();
+  const real limit2 = 0.25 * neighbors_->skin() * neighbors_->skin();
+  const bool have_reference = reference.size() == s.size();
+  int moved = have_reference ? 0 : 1;
+#pragma omp parallel if (n > parallel_threshold) reduction(| : moved)
+  {
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (s.clump[i] >= 0) continue;
+      s.velocity[i] += (half_dt / s.body_mass[i]) * s.force[i];
+      s.angular_velocity[i] += (half_dt * s.inverse_inertia[i]) * s.torque[i];
+      s.position[i] += dt * s.velocity[i];
+      if (have_reference && (s.position[i] - reference[i]).squaredNorm() > limit2) moved = 1;
+    }
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t k = 0; k < nc; ++k) {
+      c.velocity[k] += (half_dt / c.mass[k]) * c.force[k];
+      c.angular_momentum[k] += half_dt * c.torque[k];
+      c.position[k] += dt * c.velocity[k];
+      c.orientation[k] =
+          rotate_free_body(c.orientation[k], c.angular_momentum[k], c.principal_inertia[k], dt);
+      system_.update_members(std::size_t(k));
+      if (have_reference)
+        for (index_t m = c.first_member[k]; m < c.first_member[k] + c.n_members[k]; ++m)
+          if ((s.position[m] - reference[m]).squaredNorm() > limit2) moved = 1;
+    }
   }
-}
-
-void Simulation::drift(real dt) {
-  SphereArrays& s = system_.spheres;
-  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (s.clump[i] < 0) s.position[i] += dt * s.velocity[i];
-  ClumpArrays& c = system_.clumps;
-  const std::ptrdiff_t nc = std::ptrdiff_t(c.size());
-#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
-  for (std::ptrdiff_t k = 0; k < nc; ++k) {
-    c.position[k] += dt * c.velocity[k];
-    c.orientation[k] =
-        rotate_free_body(c.orientation[k], c.angular_momentum[k], c.principal_inertia[k], dt);
-  }
-  if (nc > 0) system_.update_members();
+  return moved != 0;
 }
 
 void Simulation::step() {
   if (!ready_) setup();
   const real dt = settings_.time_step;
-  kick(0.5 * dt);
-  drift(dt);
+  const bool moved = kick_and_drift(0.5 * dt, dt);
   for (auto& w : walls_) w.advance(time_, dt);
   time_ += dt;
   ++step_;
-  if (neighbors_->needs_rebuild(system_, walls_)) neighbors_->build(system_, walls_);
-  compute_forces();
-  kick(0.5 * dt);
+  if (moved || neighbors_->walls_need_rebuild(walls_)) neighbors_->build(system_, walls_);
+  compute_forces(0.5 * dt);  // forces at t + dt, then the second half kick
   if (settings_.check_interval > 0 && step_ % std::uint64_t(settings_.check_interval) == 0)
     check_state();
 }
@@ -269,9 +269,10 @@ void Simulation::run(std::size_t n, const std::function<void(const Simulation&)>
   }
 }
 
-void Simulation::compute_forces() {
-  with_law(settings_.contact, system_.materials(), [&](auto law) { contact_forces(law); });
-  // Clumps: sum member forces and moments about the centre of mass (thesis eqs 5.10-5.11).
+void Simulation::compute_forces(real half_dt) {
+  with_law(settings_.contact, system_.materials(), [&](auto law) { contact_forces(law, half_dt); });
+  // Clumps: sum member forces and moments about the centre of mass (thesis eqs 5.10-5.11), add
+  // gravity, then the half kick (if any).
   SphereArrays& s = system_.spheres;
   ClumpArrays& c = system_.clumps;
   const Vec3 g = settings_.gravity;
@@ -285,15 +286,15 @@ void Simulation::compute_forces() {
     }
     c.force[k] = f;
     c.torque[k] = t;
+    if (half_dt > 0) {
+      c.velocity[k] += (half_dt / c.mass[k]) * f;
+      c.angular_momentum[k] += half_dt * t;
+    }
   }
-  const std::ptrdiff_t n = std::ptrdiff_t(s.size());
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (s.clump[i] < 0) s.force[i] += s.body_mass[i] * g;
 }
 
 template <class Law>
-void Simulation::contact_forces(const Law& law) {
+void Simulation::contact_forces(const Law& law, real half_dt) {
   SphereArrays& s = system_.spheres;
   const MaterialTable& materials = system_.materials();
   NeighborList& nl = *neighbors_;
@@ -321,14 +322,9 @@ void Simulation::contact_forces(const Law& law) {
     const int tid = thread_id();
     Vec3* force = tid == 0 ? s.force.data() : thread_force_[std::size_t(tid)].data();
     Vec3* torque = tid == 0 ? s.torque.data() : thread_torque_[std::size_t(tid)].data();
-    if (tid == 0) {
-      std::fill(s.force.begin(), s.force.end(), Vec3::Zero());
-      std::fill(s.torque.begin(), s.torque.end(), Vec3::Zero());
-    } else {
-      std::fill(force, force + n, Vec3::Zero());
-      std::fill(torque, torque + n, Vec3::Zero());
-    }
-#pragma omp barrier
+    // Each thread clears only what it writes (thread 0: the sphere arrays), so no barrier here.
+    std::fill(force, force + n, Vec3::Zero());
+    std::fill(torque, torque + n, Vec3::Zero());
 
 #pragma omp for schedule(static) nowait
     for (std::ptrdiff_t p = 0; p < n_pairs; ++p) {
@@ -336,7 +332,10 @@ void Simulation::contact_forces(const Law& law) {
       real* h = history + std::size_t(p) * hs;
       PairState st;
       if (!pair_state(s, i, j, dt, st)) {
-        for (std::size_t k = 0; k < hs; ++k) h[k] = 0;  // separated: history starts afresh
+        // Separated: the history starts afresh. Most listed pairs are apart; writing only when
+        // needed keeps their cache lines clean.
+        for (std::size_t k = 0; k < hs; ++k)
+          if (h[k] != 0) h[k] = 0;
         continue;
       }
       const PairParameters& pp = materials.pair(s.material[i], s.material[j]);
@@ -362,7 +361,8 @@ void Simulation::contact_forces(const Law& law) {
         real* h = wall_history + std::size_t(k) * hs;
         WallState st;
         if (!wall_state(s, wall, i, dt, st)) {
-          for (std::size_t q = 0; q < hs; ++q) h[q] = 0;
+          for (std::size_t q = 0; q < hs; ++q)
+            if (h[q] != 0) h[q] = 0;
           continue;
         }
         const PairParameters& pp = materials.pair(s.material[i], wall_material);
@@ -376,15 +376,25 @@ void Simulation::contact_forces(const Law& law) {
       thread_wall_torque_[std::size_t(tid)][w] = wall_torque;
     }
 
+    // Sum the other threads' buffers (in thread order: deterministic), add gravity to free
+    // spheres and give them the second half kick, all in one pass over the spheres.
     if (n_threads > 1) {
 #pragma omp barrier
-      const std::ptrdiff_t nn = std::ptrdiff_t(n);
+    }
+    const Vec3 g = settings_.gravity;
+    const std::ptrdiff_t nn = std::ptrdiff_t(n);
 #pragma omp for schedule(static)
-      for (std::ptrdiff_t i = 0; i < nn; ++i)
-        for (int t = 1; t < n_threads; ++t) {
-          s.force[i] += thread_force_[std::size_t(t)][i];
-          s.torque[i] += thread_torque_[std::size_t(t)][i];
-        }
+    for (std::ptrdiff_t i = 0; i < nn; ++i) {
+      for (int t = 1; t < n_threads; ++t) {
+        s.force[i] += thread_force_[std::size_t(t)][i];
+        s.torque[i] += thread_torque_[std::size_t(t)][i];
+      }
+      if (s.clump[i] >= 0) continue;
+      s.force[i] += s.body_mass[i] * g;
+      if (half_dt > 0) {
+        s.velocity[i] += (half_dt / s.body_mass[i]) * s.force[i];
+        s.angular_velocity[i] += (half_dt * s.inverse_inertia[i]) * s.torque[i];
+      }
     }
   }
   for (std::size_t w = 0; w < walls_.size(); ++w) {

@@ -190,8 +190,6 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& path) {
     nl.wall_spheres.push_back(h5.read_uint32("neighbors/wall" + std::to_string(w) + "/spheres"));
     nl.wall_history.push_back(h5.read_double("neighbors/wall" + std::to_string(w) + "/history"));
   }
-  SimulationSettings settings = sim.settings();
-  (void)settings;
   sim.setup_from_restart(h5.attribute_double("skin"), std::move(nl));
   sim.set_clock(time, std::uint64_t(h5.attribute_int64("step")));
 }

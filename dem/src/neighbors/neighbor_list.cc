@@ -109,14 +109,19 @@ NeighborList::NeighborList(real skin, std::size_t history_size)
 bool NeighborList::needs_rebuild(const ParticleSystem& system,
                                  const std::vector<Wall>& walls) const {
   const auto& x = system.spheres.position;
-  if (reference_positions_.size() != x.size() || wall_spheres_.size() != walls.size()) return true;
+  if (reference_positions_.size() != x.size()) return true;
   const real limit2 = 0.25 * skin_ * skin_;
   const std::ptrdiff_t n = std::ptrdiff_t(x.size());
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n > parallel_threshold)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if ((x[i] - reference_positions_[i]).squaredNorm() > limit2) moved = 1;
-  if (moved) return true;
+  return moved != 0 || walls_need_rebuild(walls);
+}
+
+bool NeighborList::walls_need_rebuild(const std::vector<Wall>& walls) const {
+  if (wall_spheres_.size() != walls.size()) return true;
+  const real limit2 = 0.25 * skin_ * skin_;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     if ((walls[w].displacement() - reference_wall_displacements_[w]).squaredNorm() > limit2)
       return true;

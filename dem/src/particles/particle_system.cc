@@ -89,20 +89,22 @@ Vec3 ParticleSystem::clump_angular_velocity(std::size_t c) const {
   return r * body_l.cwiseQuotient(clumps.principal_inertia[c]);
 }
 
+void ParticleSystem::update_members(std::size_t c) {
+  const Mat3 r = clumps.orientation[c].toRotationMatrix();
+  const Vec3 omega = clump_angular_velocity(c);
+  const index_t first = clumps.first_member[c], end = first + clumps.n_members[c];
+  for (index_t s = first; s < end; ++s) {
+    const Vec3 arm = r * spheres.body_offset[s];
+    spheres.position[s] = clumps.position[c] + arm;
+    spheres.velocity[s] = clumps.velocity[c] + omega.cross(arm);
+    spheres.angular_velocity[s] = omega;
+  }
+}
+
 void ParticleSystem::update_members() {
   const std::ptrdiff_t n = std::ptrdiff_t(clumps.size());
 #pragma omp parallel for schedule(static) if (n > parallel_threshold)
-  for (std::ptrdiff_t c = 0; c < n; ++c) {
-    const Mat3 r = clumps.orientation[c].toRotationMatrix();
-    const Vec3 omega = clump_angular_velocity(std::size_t(c));
-    const index_t first = clumps.first_member[c], end = first + clumps.n_members[c];
-    for (index_t s = first; s < end; ++s) {
-      const Vec3 arm = r * spheres.body_offset[s];
-      spheres.position[s] = clumps.position[c] + arm;
-      spheres.velocity[s] = clumps.velocity[c] + omega.cross(arm);
-      spheres.angular_velocity[s] = omega;
-    }
-  }
+  for (std::ptrdiff_t c = 0; c < n; ++c) update_members(std::size_t(c));
 }
 
 real ParticleSystem::total_mass() const {

@@ -89,11 +89,13 @@ class Simulation {
 
  private:
   void validate_scene();
-  void compute_forces();
+  /// Forces at the current state; then, if half_dt > 0, the second half kick.
+  void compute_forces(real half_dt);
   template <class Law>
-  void contact_forces(const Law& law);
-  void kick(real half_dt);
-  void drift(real dt);
+  void contact_forces(const Law& law, real half_dt);
+  /// First half kick and drift of every body; returns true if a sphere moved more than half the
+  /// Verlet skin since the last list build.
+  bool kick_and_drift(real half_dt, real dt);
 
   ParticleSystem& system_;
   std::vector<Wall> walls_;

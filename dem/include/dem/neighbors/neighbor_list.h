@@ -24,6 +24,10 @@ class NeighborList {
 
   /// True if any sphere moved more than skin/2 or any wall more than skin/2 since the last build.
   bool needs_rebuild(const ParticleSystem& system, const std::vector<Wall>& walls) const;
+  /// True if a wall moved (or a plate turned) more than skin/2 since the last build.
+  bool walls_need_rebuild(const std::vector<Wall>& walls) const;
+  /// Sphere positions at the last build (empty before the first).
+  const std::vector<Vec3>& reference_positions() const { return reference_positions_; }
   /// Rebuilds the pair list and wall candidate lists, carrying history over.
   void build(const ParticleSystem& system, const std::vector<Wall>& walls);
 

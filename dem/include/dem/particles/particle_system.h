@@ -50,6 +50,8 @@ class ParticleSystem {
 
   /// Recomputes member sphere positions, velocities and spins from their clumps.
   void update_members();
+  /// The same for the members of clump c only.
+  void update_members(std::size_t c);
   /// Angular velocity of clump c in the world frame.
   Vec3 clump_angular_velocity(std::size_t c) const;
 
