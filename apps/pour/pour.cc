@@ -98,7 +98,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const auto wall_material = materials.add(read_material(prm, "Wall material", "wall"));
   {
     // Particle-wall friction is the wall material's (the tilting-plate value for coke).
-    dem::PairOverride o{"particle", "wall", {}, {}, {}, {}, {}};
+    dem::PairOverride o;
+    o.material_a = "particle";
+    o.material_b = "wall";
     o.friction = materials[wall_material].friction;
     materials.add_override(o);
   }

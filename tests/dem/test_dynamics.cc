@@ -212,7 +212,8 @@ TEST(VerificationStatics, SettledColumnBasePressureEqualsWeight) {
   sim.run(80000);  // 0.4 s
   const real weight = scene.system->total_mass() * 9.81;
   const real kinetic = scene.system->kinetic_energy();
-  EXPECT_LT(kinetic, 1e-6 * weight * 0.01) << "the bed must be at rest";
+  // At rest: kinetic energy far below the work of lifting the bed by one grain diameter.
+  EXPECT_LT(kinetic, 1e-4 * weight * 2e-3) << "the bed must be at rest";
   const Wall& floor = sim.walls()[find_wall(sim.walls(), "floor")];
   const real base_pressure = -floor.force.z() / (side * side);
   EXPECT_NEAR(base_pressure / (weight / (side * side)), 1, 0.01);

@@ -1,3 +1,7 @@
+// Force Eigen's small fixed-size expressions inline in the hot contact loop: with the whole
+// contact law inlined, GCC otherwise stops inlining them (measured: ~23 % of the step in calls).
+#define EIGEN_STRONG_INLINE inline __attribute__((always_inline))
+
 #include "dem/integrate/simulation.h"
 
 #include <algorithm>
@@ -56,13 +60,14 @@ struct PairState {  // geometry and kinematics of one sphere pair
   real arm_i, arm_j;
 };
 
-inline bool pair_state(const SphereArrays& s, index_t i, index_t j, real dt, PairState& out) {
+[[gnu::always_inline]] inline bool pair_state(const SphereArrays& s, index_t i, index_t j, real dt,
+                                             PairState& out) {
   const Vec3 d = s.position[i] - s.position[j];
   const real r_sum = s.radius[i] + s.radius[j];
   const real dist2 = d.squaredNorm();
   if (dist2 >= r_sum * r_sum) return false;
   const real dist = std::sqrt(dist2);
-  const Vec3 n = d / dist;
+  const Vec3 n = d * (1.0 / dist);
   const real overlap = r_sum - dist;
   out.arm_i = s.radius[i] - 0.5 * overlap;
   out.arm_j = s.radius[j] - 0.5 * overlap;
@@ -86,8 +91,8 @@ struct WallState {
   Vec3 point;
 };
 
-inline bool wall_state(const SphereArrays& s, const Wall& wall, index_t i, real dt,
-                       WallState& out) {
+[[gnu::always_inline]] inline bool wall_state(const SphereArrays& s, const Wall& wall, index_t i,
+                                             real dt, WallState& out) {
   const auto c = wall.contact(s.position[i], s.radius[i]);
   if (!c || c->overlap <= 0) return false;
   out.geometry.normal = c->normal;

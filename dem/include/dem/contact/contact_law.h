@@ -18,11 +18,12 @@ struct ContactLaw {
   static constexpr std::size_t history_size = CoulombTangential::history_size;
 
   /// Evaluates the contact; `history` holds history_size doubles owned by this contact.
-  ContactForce operator()(const ContactGeometry& g, const ContactKinematics& k,
-                          const PairParameters& p, real* history) const {
+  [[gnu::always_inline]] ContactForce operator()(const ContactGeometry& g,
+                                                 const ContactKinematics& k,
+                                                 const PairParameters& p, real* history) const {
     return evaluate(g, k, p, history);
   }
-  static ContactForce evaluate(const ContactGeometry& g, const ContactKinematics& k,
+  [[gnu::always_inline]] static inline ContactForce evaluate(const ContactGeometry& g, const ContactKinematics& k,
                                const PairParameters& p, real* history) {
     ContactForce out;
     const real normal_velocity = k.relative_velocity.dot(g.normal);

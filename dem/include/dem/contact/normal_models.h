@@ -19,8 +19,8 @@ struct LinearSpringDashpot {
     real elastic_force;  ///< spring part of F_n [N], >= 0: sets the Coulomb limit
     real normal_damping, tangential_stiffness, tangential_damping;
   };
-  static real force(const ContactGeometry& g, real normal_velocity, const PairParameters& p,
-                    Stiffness& s) {
+  [[gnu::always_inline]] static inline real force(const ContactGeometry& g, real normal_velocity,
+                                                  const PairParameters& p, Stiffness& s) {
     const real c_n = p.linear_damping * std::sqrt(g.effective_mass * p.normal_stiffness);
     s.elastic_force = p.normal_stiffness * g.overlap;
     s.normal_damping = c_n;

@@ -19,26 +19,32 @@ namespace dem {
 struct CoulombTangential {
   static constexpr std::size_t history_size = 3;
 
-  static Vec3 force(const Vec3& normal, const Vec3& tangential_velocity, real elastic_normal_force,
-                    real stiffness, real damping, real friction, real dt, real* history) {
+  [[gnu::always_inline]] static inline Vec3 force(const Vec3& normal,
+                                                  const Vec3& tangential_velocity,
+                                                  real elastic_normal_force, real stiffness,
+                                                  real damping, real friction, real dt,
+                                                  real* history) {
     Vec3 spring(history[0], history[1], history[2]);
-    // Keep the spring in the tangent plane of the current normal, preserving its length.
-    const real length = spring.norm();
-    spring -= spring.dot(normal) * normal;
-    const real projected = spring.norm();
-    if (projected > 0) spring *= length / projected;
+    // Keep the spring in the tangent plane of the current normal, preserving its length. The
+    // normal turns little per step, so the rescale is skipped when it is below round-off.
+    const real length2 = spring.squaredNorm();
+    if (length2 > 0) {
+      const real along = spring.dot(normal);
+      if (along * along > 1e-14 * length2) {
+        spring -= along * normal;
+        const real projected2 = length2 - along * along;
+        if (projected2 > 0) spring *= std::sqrt(length2 / projected2);
+      }
+    }
     spring += tangential_velocity * dt;
 
     Vec3 f = -stiffness * spring - damping * tangential_velocity;
     const real limit = friction * std::max(elastic_normal_force, real(0));
-    const real magnitude = f.norm();
-    if (magnitude > limit) {
-      if (magnitude > 0) {
-        f *= limit / magnitude;
-        // Spring consistent with the limited force: -k xi - c v = f.
-        spring = stiffness > 0 ? Vec3(-(f + damping * tangential_velocity) / stiffness)
-                               : Vec3::Zero();
-      }
+    const real magnitude2 = f.squaredNorm();
+    if (magnitude2 > limit * limit) {  // sliding: the only case that needs |F_t|
+      f *= limit / std::sqrt(magnitude2);
+      // Spring consistent with the limited force: -k xi - c v = f.
+      spring = stiffness > 0 ? Vec3(-(f + damping * tangential_velocity) / stiffness) : Vec3::Zero();
     }
     history[0] = spring.x();
     history[1] = spring.y();
