@@ -1,5 +1,5 @@
 // DEM throughput benchmark of anode-dem, matched to the peer decks of shared/bench-peers
-// (bench/lig/bench.lig, bench/lig/bench_clump.lig): spheres d = 2 mm, 1500 kg/m^3, gravity,
+// (bench/peers/bench.lig, bench/peers/bench_clump.lig): spheres d = 2 mm, 1500 kg/m^3, gravity,
 // closed box of 6 frictional planes, linear spring-dashpot (kn = 1e4 N/m, e = 0.5), tangential
 // spring kt = 2/7 kn with dashpot c_n/2, Coulomb mu = 0.27.
 //
@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -249,6 +250,14 @@ real zeta_of(real e) {
   return -l / std::sqrt(dem::pi * dem::pi + l * l);
 }
 
+// VmRSS or VmHWM of this process [kB] from /proc/self/status (0 if unavailable).
+long status_kb(const char* key) {
+  std::ifstream f("/proc/self/status");
+  for (std::string line; std::getline(f, line);)
+    if (line.rfind(key, 0) == 0) return std::atol(line.c_str() + std::strlen(key) + 1);
+  return 0;
+}
+
 template <class T>
 std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
 
@@ -281,6 +290,7 @@ void write_dump(const std::string& path, const dem::ParticleSystem& p, const std
 }
 
 int run(int argc, char** argv) {
+  const long rss_baseline_kb = status_kb("VmRSS");  // libraries, before any particle data
   const Options o = parse(argc, argv);
   Bed bed = o.data.empty() ? read_dump(o.dump, o.diameter, o.density)
                            : read_data(o.data, o.diameter, o.density);
@@ -366,6 +376,7 @@ int run(int argc, char** argv) {
 
   const Vec3 size = bed.hi - bed.lo;
   if (bed.lo.norm() > 1e-12) fail("the box must start at the origin (lo = 0 0 0)");
+  bed.atoms = {};  // the input copy is not part of the simulation's memory
   const real height = o.zhi > 0 ? o.zhi : size.z();
   std::vector<dem::Wall> walls = dem::make_box(size.x(), size.y(), height, wm, /*lid=*/true);
 
@@ -419,7 +430,7 @@ int run(int argc, char** argv) {
   dem::SimulationSettings settings;
   settings.time_step = o.dt;
   settings.skin = o.skin;
-  settings.check_interval = 0;  // no checks inside the timed loop
+  // check_interval keeps its default (a NaN/inf scan every 100 steps), as in production runs.
   dem::Simulation sim(system, walls, settings);
   const auto s0 = std::chrono::steady_clock::now();
   sim.setup();
@@ -432,11 +443,22 @@ int run(int argc, char** argv) {
   const std::size_t rebuilds = sim.neighbors().n_builds() - builds0;
   sim.check_state();
 
+  // Touching contacts, counted from the neighbour list (Simulation::contacts() would allocate a
+  // record per contact and inflate the peak RSS that /usr/bin/time reports).
   std::size_t pair_contacts = 0, wall_contacts = 0;
+  const auto& sp = system.spheres;
+  const auto& nl = sim.neighbors();
+  for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
+    const auto i = nl.first()[p], j = nl.second()[p];
+    const real rs = sp.radius[i] + sp.radius[j];
+    if ((sp.position[i] - sp.position[j]).squaredNorm() < rs * rs) ++pair_contacts;
+  }
+  for (std::size_t w = 0; w < sim.walls().size(); ++w)
+    for (const auto i : nl.wall_spheres(w))
+      if (const auto c = sim.walls()[w].contact(sp.position[i], sp.radius[i]); c && c->overlap > 0)
+        ++wall_contacts;
   real zmax = -1e300;
-  for (const auto& c : sim.contacts()) (c.sphere_j >= 0 ? pair_contacts : wall_contacts)++;
-  for (std::size_t i = 0; i < system.n_spheres(); ++i)
-    zmax = std::max(zmax, system.spheres.position[i].z());
+  for (std::size_t i = 0; i < system.n_spheres(); ++i) zmax = std::max(zmax, sp.position[i].z());
   const std::size_t nl_bytes = sim.neighbors().memory_bytes();
   const std::size_t p_bytes = particle_bytes(system);
   const double n = double(system.n_spheres());
@@ -451,6 +473,9 @@ int run(int argc, char** argv) {
               system.kinetic_energy(), zmax);
   std::printf("neighbour list bytes = %zu\nparticle array bytes = %zu\n", nl_bytes, p_bytes);
   std::printf("bytes per sphere = %.1f\n", double(nl_bytes + p_bytes) / n);
+  const long hwm = status_kb("VmHWM");
+  std::printf("rss baseline kB = %ld\npeak rss kB = %ld\npeak rss above baseline per sphere = %.1f\n",
+              rss_baseline_kb, hwm, double(hwm - rss_baseline_kb) * 1024.0 / n);
   if (!o.write_dump.empty())
     write_dump(o.write_dump, system, ids, mols, bed.lo, Vec3(size.x(), size.y(), height),
                sim.step_count());
