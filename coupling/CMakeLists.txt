@@ -2,6 +2,7 @@
 # dem and fem.
 add_library(coupling
   src/constriction.cc
+  src/contact_network.cc
   src/resistor_network.cc
 )
 target_include_directories(coupling PUBLIC include)

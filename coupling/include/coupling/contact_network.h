@@ -1,0 +1,62 @@
+#pragma once
+// The contact network of a DEM packing as an electrical resistor network: one node per grain (a
+// rigid clump is one conductor, a free sphere another), one node per electrode wall, and one
+// edge per touching contact. The numerical overlap of soft DEM contacts (k_n ~ 1e4 N/m) is not a
+// physical contact size, so by default the contact radius comes from the contact force through
+// Hertz's law with the grains' real elastic constants,
+//
+//   a = (3 F_n R* / (4 E*))^{1/3}     (Johnson, Contact Mechanics, 1985, eq. 4.22),
+//
+// with R* from the radii of the two touching member spheres; the geometric overlap radius
+// a = sqrt(R* delta) is kept as a documented alternative. Each edge conducts through the Holm
+// constriction of its spot (coupling/constriction.h); grain bulk resistance is not added here
+// (see docs/conduction.md for the plan to derive it from FE solutions on single grains).
+#include <string>
+#include <vector>
+
+#include "coupling/resistor_network.h"
+#include "dem/integrate/simulation.h"
+
+namespace coupling {
+
+enum class ContactRadiusModel { hertz_from_force, geometric_overlap };
+
+struct GrainConduction {
+  double resistivity = 1e-4;            ///< intrinsic grain resistivity rho [Ohm m]
+  double electrode_resistivity = 2.65e-8;  ///< plunger material (aluminium) [Ohm m]
+  double youngs_modulus = 1e10;         ///< real Young's modulus of the grains [Pa]
+  double poisson_ratio = 0.2;           ///< [-]
+  double electrode_youngs_modulus = 7e10;  ///< [Pa]
+  double electrode_poisson_ratio = 0.33;   ///< [-]
+  ContactRadiusModel radius_model = ContactRadiusModel::hertz_from_force;
+};
+
+/// One conducting contact of the network.
+struct NetworkContact {
+  std::size_t node_a, node_b;  ///< grain or electrode nodes
+  double normal_force;         ///< [N]
+  double contact_radius;       ///< [m], by the chosen model
+  double conductance;          ///< [S]
+};
+
+struct ContactNetwork {
+  std::size_t n_grains = 0;    ///< nodes 0 .. n_grains-1 are grains
+  std::size_t high_node = 0;   ///< the electrode wall held at V
+  std::size_t ground_node = 0; ///< the electrode wall held at 0
+  std::vector<NetworkContact> contacts;
+  /// Mean contact radius over grain-grain contacts [m] (0 if none).
+  double mean_grain_contact_radius() const;
+  /// The resistor network with electrodes set, ready to solve.
+  ResistorNetwork resistor_network() const;
+};
+
+/// Hertz contact radius a = (3 F R* / (4 E*))^{1/3}; 0 for F <= 0.
+double hertz_contact_radius(double normal_force, double effective_radius, double effective_modulus);
+
+/// Builds the network from the current state of `sim`. Contacts with walls other than the two
+/// electrodes do not conduct (insulating side walls). Throws dem::InputError if a wall name is
+/// unknown or a material constant is not positive.
+ContactNetwork build_contact_network(const dem::Simulation& sim, const GrainConduction& grains,
+                                     const std::string& high_wall, const std::string& ground_wall);
+
+}  // namespace coupling
