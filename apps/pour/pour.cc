@@ -217,7 +217,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   }
   progress.finish();
   dir.start_phase("output");
-  if (!snapshot_every) write_snapshot();
+  if (!snapshot_every || sim.step_count() % snapshot_every != 0) write_snapshot();  // final state
   dem::io::write_contacts_vtu(sim, dir.file("contacts.vtu"));
   if (clumps) dem::io::write_clumps_vtu(sim, dir.file("clumps.vtu"));
   dem::io::save_checkpoint(sim, dir.file("state.h5"));
