@@ -21,7 +21,7 @@ namespace {
 struct Bed {
   test::Scene scene;
   std::unique_ptr<Simulation> sim;
-  explicit Bed(bool clumps) {
+  explicit Bed(bool clumps, std::size_t spheres = 300) {
     Material m;
     m.name = "grain";
     m.normal_stiffness = 2e4;
@@ -31,14 +31,20 @@ struct Bed {
     scene.materials.add(m);
     scene.finalize();
     LatticeInsertion how;
-    how.count = clumps ? 60 : 300;
+    how.count = clumps ? 60 : spheres;
     how.seed = 42;
-    const InsertionBox box{Vec3::Zero(), Vec3(0.012, 0.012, 0.04)};
+    const real height = 0.04 * std::max<real>(1, real(how.count) / 300);
+    const InsertionBox box{Vec3::Zero(), Vec3(0.012, 0.012, height)};
     if (clumps)
       insert_clumps(*scene.system, box, how, {random_clump(5, 0.8e-3, 0.6e-3, 9, 80)}, 0);
-    else
+    else if (spheres > 300) {  // a dense start: every sphere has neighbours within the skin
+      how.spacing_factor = 1.0;
+      how.jitter_fraction = 0.0;
+      insert_spheres(*scene.system, box, how, 0.97e-3, 1.0e-3, 0);
+    } else {
       insert_spheres(*scene.system, box, how, 0.6e-3, 1.0e-3, 0);
-    std::vector<Wall> walls = make_box(0.012, 0.012, 0.04, 0, false);
+    }
+    std::vector<Wall> walls = make_box(0.012, 0.012, height, 0, false);
     walls[0].motion().kind = WallMotion::Kind::sinusoidal;
     walls[0].motion().amplitude = 0.2e-3;
     walls[0].motion().frequency = 60;
@@ -61,19 +67,19 @@ void expect_identical(const ParticleSystem& a, const ParticleSystem& b) {
   }
 }
 
-void restart_is_bit_identical(bool clumps) {
-  const std::size_t n = 6000, half = 3000;
-  Bed straight(clumps);
+void restart_is_bit_identical(bool clumps, std::size_t spheres = 300) {
+  const std::size_t n = spheres > 300 ? 600 : 6000, half = n / 2;
+  Bed straight(clumps, spheres);
   straight.sim->run(n);
 
   const auto path = std::filesystem::temp_directory_path() /
                     ("anode_restart_" + std::to_string(clumps) + ".h5");
   {
-    Bed first(clumps);
+    Bed first(clumps, spheres);
     first.sim->run(half);
     io::save_checkpoint(*first.sim, path);
   }
-  Bed resumed(clumps);
+  Bed resumed(clumps, spheres);
   io::load_checkpoint(*resumed.sim, path);
   EXPECT_EQ(resumed.sim->step_count(), half);
   resumed.sim->run(n - half);
@@ -84,6 +90,9 @@ void restart_is_bit_identical(bool clumps) {
 
 TEST(VerificationRestart, SpheresContinueBitIdentically) { restart_is_bit_identical(false); }
 TEST(VerificationRestart, ClumpsContinueBitIdentically) { restart_is_bit_identical(true); }
+TEST(VerificationRestart, MultiThreadedBedContinuesBitIdentically) {
+  restart_is_bit_identical(false, 4000);  // above the parallel threshold
+}
 
 TEST(VerificationDeterminism, RepeatedRunIsIdentical) {
   Bed a(false), b(false);
@@ -92,12 +101,29 @@ TEST(VerificationDeterminism, RepeatedRunIsIdentical) {
   expect_identical(*a.scene.system, *b.scene.system);
 }
 
+TEST(VerificationDeterminism, RepeatedMultiThreadedRunIsIdentical) {
+  // 4000 spheres: above the parallel threshold, so the threaded force loop and its
+  // per-thread buffers are exercised.
+#ifdef _OPENMP
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+#endif
+  Bed a(false, 4000), b(false, 4000);
+  a.sim->run(300);
+  b.sim->run(300);
+#ifdef _OPENMP
+  omp_set_num_threads(threads);
+#endif
+  ASSERT_GT(a.sim->neighbors().n_pairs(), std::size_t(parallel_threshold));
+  expect_identical(*a.scene.system, *b.scene.system);
+}
+
 TEST(VerificationDeterminism, ThreadCountChangesOnlyRoundOff) {
   // Results are bit-identical for a fixed thread count; across thread counts the force sums are
   // added in another order, so states agree to round-off at first and diverge slowly (chaos).
 #ifdef _OPENMP
   const int threads = omp_get_max_threads();
-  Bed one(false), two(false);
+  Bed one(false, 4000), two(false, 4000);
   omp_set_num_threads(1);
   one.sim->run(500);
   omp_set_num_threads(2);
@@ -106,6 +132,7 @@ TEST(VerificationDeterminism, ThreadCountChangesOnlyRoundOff) {
   real worst = 0;
   for (std::size_t i = 0; i < one.scene.system->n_spheres(); ++i)
     worst = std::max(worst, (one.scene.system->spheres.position[i] - two.scene.system->spheres.position[i]).norm());
+  ASSERT_GT(one.sim->neighbors().n_pairs(), std::size_t(parallel_threshold));
   EXPECT_LT(worst, 1e-12);
 #else
   GTEST_SKIP() << "built without OpenMP";
