@@ -15,9 +15,11 @@ option(ANODE_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ANODE_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(ANODE_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
+set(ANODE_SANITIZER_SOURCES "")  # added to every executable
 if(ANODE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
+  set(ANODE_SANITIZER_SOURCES ${CMAKE_SOURCE_DIR}/cmake/sanitizer_options.cc)
 endif()
 if(ANODE_NATIVE)
   add_compile_options(-march=native)

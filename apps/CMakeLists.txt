@@ -12,6 +12,7 @@ add_executable(anode
   commands.cc
   pour/pour.cc
   conduct/conduct.cc
+  ${ANODE_SANITIZER_SOURCES}
 )
 target_link_libraries(anode anode_app_common dem fem coupling)
 deal_ii_setup_target(anode)

@@ -8,14 +8,14 @@ include(GoogleTest)
 
 function(anode_test_executable name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
+  add_executable(${name} ${T_SOURCES} ${ANODE_SANITIZER_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
   foreach(tier IN ITEMS Unit Verification Validation)
     string(TOLOWER ${tier} label)
     gtest_discover_tests(${name}
       TEST_FILTER "${tier}*"
       TEST_PREFIX "${name}."
-      PROPERTIES LABELS "${label}" ENVIRONMENT "ANODE_BINARY=$<TARGET_FILE:anode>;ANODE_SOURCE_DIR=${CMAKE_SOURCE_DIR};ASAN_OPTIONS=detect_leaks=0"
+      PROPERTIES LABELS "${label}" ENVIRONMENT "ANODE_BINARY=$<TARGET_FILE:anode>"
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
