@@ -31,6 +31,13 @@ int thread_id() {
   return 0;
 #endif
 }
+int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
 
 // Calls f with the contact law chosen at setup, as a value whose operator() evaluates a contact
 // (static dispatch in the hot loop, style G3). Pairwise model overrides take the branching law.
@@ -312,8 +319,13 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
     thread_force_.assign(std::size_t(n_threads), {});
     thread_torque_.assign(std::size_t(n_threads), {});
   }
-  thread_wall_force_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
-  thread_wall_torque_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
+  // Every thread overwrites its own wall entries below, so these only need the right size
+  // (no allocation per step).
+  if (thread_wall_force_.size() != std::size_t(n_threads) ||
+      (n_threads > 0 && thread_wall_force_[0].size() != walls_.size())) {
+    thread_wall_force_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
+    thread_wall_torque_.assign(std::size_t(n_threads), std::vector<Vec3>(walls_.size(), Vec3::Zero()));
+  }
   for (int t = 1; t < n_threads; ++t) {
     thread_force_[std::size_t(t)].resize(n);
     thread_torque_[std::size_t(t)].resize(n);
@@ -322,9 +334,14 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
   const index_t* second = nl.second().data();
   real* history = nl.history().data();
 
+  int team = 1;
 #pragma omp parallel num_threads(n_threads) if (n_threads > 1)
   {
     const int tid = thread_id();
+    // The runtime may give fewer threads than asked for; only buffers of threads that ran are
+    // summed (read after the barrier below, which also makes `team` visible).
+#pragma omp single nowait
+    team = team_size();
     Vec3* force = tid == 0 ? s.force.data() : thread_force_[std::size_t(tid)].data();
     Vec3* torque = tid == 0 ? s.torque.data() : thread_torque_[std::size_t(tid)].data();
     // Each thread clears only what it writes (thread 0: the sphere arrays), so no barrier here.
@@ -390,7 +407,7 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
     const std::ptrdiff_t nn = std::ptrdiff_t(n);
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < nn; ++i) {
-      for (int t = 1; t < n_threads; ++t) {
+      for (int t = 1; t < team; ++t) {
         s.force[i] += thread_force_[std::size_t(t)][i];
         s.torque[i] += thread_torque_[std::size_t(t)][i];
       }
@@ -405,7 +422,7 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     walls_[w].force = Vec3::Zero();
     walls_[w].torque = Vec3::Zero();
-    for (int t = 0; t < n_threads; ++t) {
+    for (int t = 0; t < team; ++t) {
       walls_[w].force += thread_wall_force_[std::size_t(t)][w];
       walls_[w].torque += thread_wall_torque_[std::size_t(t)][w];
     }

@@ -23,7 +23,7 @@ struct SimulationSettings {
   real time_step = 1e-6;               ///< [s]; 0 = automatic (auto_time_step_fraction x critical)
   real auto_time_step_fraction = 0.1;  ///< used when time_step = 0
   Vec3 gravity = Vec3(0, 0, -9.81);    ///< [m/s^2]
-  real skin = 0;                       ///< Verlet skin [m]; 0 = 0.2 x smallest radius... set by setup
+  real skin = 0;                       ///< Verlet skin [m]; 0 = half the smallest radius (set by setup)
   real time_step_safety = 0.2;         ///< refuse dt above this fraction of the critical step
   ContactModelChoice contact;          ///< contact law
   int check_interval = 100;            ///< steps between NaN/inf checks
