@@ -5,6 +5,7 @@ add_library(dem
   src/integrate/simulation.cc
   src/io/atomic_file.cc
   src/io/checkpoint.cc
+  src/io/csv_reader.cc
   src/io/csv_writer.cc
   src/io/hdf5_file.cc
   src/io/json_writer.cc
@@ -18,6 +19,7 @@ add_library(dem
   src/particles/insertion.cc
   src/particles/material.cc
   src/particles/particle_system.cc
+  src/particles/recipe.cc
   src/scenes/container.cc
   src/walls/wall.cc
 )
