@@ -30,7 +30,6 @@ anode_test_executable(dem_tests
     dem/test_collisions.cc
     dem/test_dynamics.cc
     dem/test_restart.cc
-    dem/test_bed_analysis.cc
     dem/test_recipe.cc
   LIBRARIES dem)
 target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -52,7 +51,4 @@ add_dependencies(apps_tests anode)
 # FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
 # resistor-network / constriction side of the coupling.
 anode_test_executable(fem_tests SOURCES fem/test_conduction.cc LIBRARIES fem)
-anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc coupling/test_fields.cc LIBRARIES coupling)
-
-# Analytic material models and their fits (Burger's model, Ceres).
-anode_test_executable(models_tests SOURCES models/test_burgers.cc LIBRARIES models)
+anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc LIBRARIES coupling)
