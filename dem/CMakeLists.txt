@@ -1,5 +1,6 @@
 # dem: the discrete element core. Depends on Eigen, HDF5 and OpenMP only (no deal.II here).
 add_library(dem
+  src/analysis/bed.cc
   src/contact/contact_law.cc
   src/integrate/rigid_rotation.cc
   src/integrate/simulation.cc
