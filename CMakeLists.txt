@@ -56,6 +56,7 @@ endif()
 configure_file(dem/include/dem/core/version.h.in ${CMAKE_BINARY_DIR}/generated/dem/core/version.h @ONLY)
 
 add_subdirectory(dem)
+add_subdirectory(models)
 add_subdirectory(fem)
 add_subdirectory(coupling)
 add_subdirectory(apps)

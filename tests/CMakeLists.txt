@@ -52,4 +52,7 @@ add_dependencies(apps_tests anode)
 # FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
 # resistor-network / constriction side of the coupling.
 anode_test_executable(fem_tests SOURCES fem/test_conduction.cc LIBRARIES fem)
-anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc LIBRARIES coupling)
+anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc coupling/test_fields.cc LIBRARIES coupling)
+
+# Analytic material models and their fits (Burger's model, Ceres).
+anode_test_executable(models_tests SOURCES models/test_burgers.cc LIBRARIES models)
