@@ -2,6 +2,7 @@
 add_library(anode_app_common STATIC
   common/parameters.cc
   common/scene_parameters.cc
+  common/grain_sample.cc
 )
 target_include_directories(anode_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(anode_app_common dem)  # plain signature (deal_ii_setup_target)
@@ -12,6 +13,7 @@ add_executable(anode
   commands.cc
   pour/pour.cc
   conduct/conduct.cc
+  vbd/vbd.cc
   ${ANODE_SANITIZER_SOURCES}
 )
 target_link_libraries(anode anode_app_common dem fem coupling)

@@ -5,11 +5,13 @@ namespace anode {
 
 Command pour_command();
 Command conduct_command();
+Command vbd_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       pour_command(),
       conduct_command(),
+      vbd_command(),
   };
   return all;
 }

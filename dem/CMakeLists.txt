@@ -22,6 +22,7 @@ add_library(dem
   src/particles/particle_system.cc
   src/particles/recipe.cc
   src/scenes/container.cc
+  src/scenes/grain_feed.cc
   src/walls/wall.cc
 )
 target_include_directories(dem PUBLIC include ${CMAKE_BINARY_DIR}/generated)

@@ -1,0 +1,144 @@
+#include "common/grain_sample.h"
+
+#include "common/parameters.h"
+#include "common/scene_parameters.h"
+#include "dem/core/error.h"
+#include "dem/particles/clump_shapes.h"
+
+namespace anode {
+
+using dealii::ParameterHandler;
+
+void declare_grain_sample(ParameterHandler& prm, double sample_mass_g,
+                          const std::string& default_recipe, const std::string& default_fraction) {
+  prm.enter_subsection("Sample");
+  declare_text(prm, "reference_directory", "../shared/reference",
+               "Directory with recipes.csv, size_fractions.csv and psd_within_fraction_ch5.csv.");
+  declare_text(prm, "recipe", default_recipe, "Recipe name in recipes.csv (used if fraction is empty).");
+  declare_text(prm, "fraction", default_fraction,
+               "A sieve fraction (e.g. -4+6, -6+14, -4+8) for a mono-fraction sample; overrides recipe.");
+  declare_real(prm, "sample_mass_g", sample_mass_g, 1e-6, 1e4, "Sample mass [g].");
+  declare_choice(prm, "diameter_model", "uniform_number", "uniform_number|uniform_mass",
+                 "Diameters inside a fraction without a measured distribution: uniform by number "
+                 "or uniform by mass between the sieve openings.");
+  declare_bool(prm, "use_measured_distributions", true,
+               "Use the measured within-fraction distributions (table 5.1) where given.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Shapes");
+  declare_choice(prm, "library", "random_clumps", "random_clumps",
+                 "Shape library: random_clumps = n equal spheres with centres uniform in a ball "
+                 "(dem::random_clump); the coke library of meshes/coke replaces it when available.");
+  declare_int(prm, "count", 8, 1, 10000, "Number of shapes in the library.");
+  declare_int(prm, "spheres_per_clump", 10, 1, 1000, "Member spheres per clump.");
+  declare_real(prm, "spread", 0.8, 0, 100,
+               "Member centres lie within spread x member radius of the clump centre.");
+  declare_int(prm, "quadrature_columns", 120, 8, 2000,
+               "Columns per axis for the union volume and inertia of each shape.");
+  prm.leave_subsection();
+
+  dem::Material coke;
+  coke.name = "coke";
+  coke.density = 1377;
+  coke.normal_stiffness = 1e4;
+  coke.tangential_stiffness = 1e4;
+  coke.friction = 0.27;
+  coke.restitution = 0.5;
+  declare_material(prm, "Particle material", coke);
+  dem::Material wall = coke;
+  wall.friction = 0.45;
+  declare_material(prm, "Wall material", wall);
+}
+
+GrainSample read_grain_sample(ParameterHandler& prm, std::uint64_t seed) {
+  GrainSample g;
+  prm.enter_subsection("Sample");
+  const std::string dir = prm.get("reference_directory");
+  const std::string recipe_name = prm.get("recipe");
+  const std::string fraction = prm.get("fraction");
+  dem::PopulationOptions options;
+  options.sample_mass = 1e-3 * prm.get_double("sample_mass_g");
+  options.default_model = prm.get("diameter_model") == "uniform_mass"
+                              ? dem::DiameterModel::uniform_mass
+                              : dem::DiameterModel::uniform_number;
+  options.use_measured_distributions = prm.get_bool("use_measured_distributions");
+  prm.leave_subsection();
+  prm.enter_subsection("Shapes");
+  const int n_shapes = int(prm.get_integer("count"));
+  const int per_clump = int(prm.get_integer("spheres_per_clump"));
+  const double spread = prm.get_double("spread");
+  const int columns = int(prm.get_integer("quadrature_columns"));
+  prm.leave_subsection();
+
+  const dem::GrainCatalogue catalogue = dem::read_grain_catalogue(dir);
+  dem::Recipe recipe;
+  if (!fraction.empty()) {
+    catalogue.fraction(fraction);  // throws with the known names
+    recipe = dem::mono_fraction_recipe(fraction);
+  } else {
+    const auto recipes = dem::read_recipes(std::filesystem::path(dir) / "recipes.csv");
+    recipe = dem::find_recipe(recipes, recipe_name);
+  }
+  options.seed = seed;
+  options.shapes.n_shapes = std::uint32_t(n_shapes);
+  g.population = dem::generate_population(recipe, catalogue, options);
+  if (g.population.bodies.empty())
+    throw dem::InputError(dem::cat("Sample: ", options.sample_mass * 1e3,
+                                   " g of this sample makes no grain; increase sample_mass_g"));
+
+  const dem::Material base = read_material(prm, "Particle material", "coke");
+  dem::Material wall = read_material(prm, "Wall material", "wall");
+  for (const auto& f : g.population.fractions) {
+    dem::Material m = base;
+    m.name = f.name;
+    m.density = f.apparent_density;  // the fraction's measured apparent density
+    g.materials.add(m);
+    g.class_names.push_back(f.name);
+  }
+  g.wall_material = g.materials.add(wall);
+  for (const auto& f : g.population.fractions) {
+    dem::PairOverride o;  // particle-wall friction is the wall material's (tilting plate)
+    o.material_a = f.name;
+    o.material_b = "wall";
+    o.friction = wall.friction;
+    g.materials.add_override(o);
+  }
+  g.materials.finalize();
+
+  // The shape library: unit-size random clumps (member radius 1 mm), scaled per grain.
+  for (int k = 0; k < n_shapes; ++k)
+    g.library.push_back(dem::random_clump(per_clump, 1e-3, spread * 1e-3, seed * 7919 + std::uint64_t(k), columns));
+  g.shape_source = dem::cat("random_clumps: ", n_shapes, " shapes of ", per_clump,
+                            " spheres, spread ", spread, " member radii");
+  for (const auto& b : g.population.bodies) {
+    g.grains.push_back({b.shape_index % std::uint32_t(n_shapes), b.diameter, std::uint16_t(b.fraction),
+                        int(b.fraction)});
+    g.solid_volume += b.volume();
+    g.mass += b.mass;
+  }
+  return g;
+}
+
+dem::io::Json GrainSample::record() const {
+  using dem::io::Json;
+  Json fractions = Json::array();
+  for (const auto& s : population.summary) {
+    Json f = Json::object();
+    f.set("fraction", s.fraction);
+    f.set("target_mass_g", s.target_mass * 1e3);
+    f.set("generated_mass_g", s.generated_mass * 1e3);
+    f.set("bodies", s.n_bodies);
+    f.set("mean_diameter_mm", s.mean_diameter * 1e3);
+    f.set("distribution", s.distribution);
+    fractions.push(f);
+  }
+  Json r = Json::object();
+  r.set("recipe", population.recipe);
+  r.set("mass_g", mass * 1e3);
+  r.set("grains", population.bodies.size());
+  r.set("shapes", shape_source);
+  r.set("fractions", fractions);
+  return r;
+}
+
+}  // namespace anode

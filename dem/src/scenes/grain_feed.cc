@@ -1,0 +1,97 @@
+#include "dem/scenes/grain_feed.h"
+
+#include <cmath>
+#include <limits>
+
+#include "dem/core/error.h"
+#include "dem/particles/insertion.h"
+
+namespace dem {
+
+ClumpTemplate scaled_template(const ClumpTemplate& t, real s) {
+  if (!(s > 0)) throw InputError(cat("clump scale factor ", s, " must be > 0"));
+  ClumpTemplate out = t;
+  for (auto& m : out.members) {
+    m.centre *= s;
+    m.radius *= s;
+  }
+  out.volume *= s * s * s;
+  out.principal_inertia *= s * s * s * s * s;
+  out.bounding_radius *= s;
+  return out;
+}
+
+real equivalent_diameter(const ClumpTemplate& t) { return std::cbrt(6 * t.volume / pi); }
+
+GrainFeeder::GrainFeeder(const std::vector<ClumpTemplate>& library, std::vector<GrainSpec> grains,
+                         const FeedArea& area, std::uint64_t seed, real spacing_factor)
+    : grains_(std::move(grains)), rng_(seed) {
+  if (library.empty()) throw InputError("grain feeder: the shape library is empty");
+  if (!(spacing_factor >= 1)) throw InputError(cat("grain feeder: spacing factor ", spacing_factor, " must be >= 1"));
+  scaled_.reserve(grains_.size());
+  for (std::size_t k = 0; k < grains_.size(); ++k) {
+    const GrainSpec& g = grains_[k];
+    if (g.shape >= library.size())
+      throw InputError(cat("grain ", k, ": shape index ", g.shape, " but the library has ",
+                           library.size(), " shapes"));
+    if (!(g.diameter > 0)) throw InputError(cat("grain ", k, ": diameter ", g.diameter, " must be > 0"));
+    const ClumpTemplate& t = library[g.shape];
+    scaled_.push_back(scaled_template(t, g.diameter / equivalent_diameter(t)));
+    bound_ = std::max(bound_, scaled_.back().bounding_radius);
+  }
+  const real spacing = 2 * bound_ * spacing_factor;
+  jitter_ = 0.5 * (spacing - 2 * bound_);
+  if (area.shape == FeedArea::Shape::disc) {
+    const real reach = area.radius - bound_ - jitter_;
+    const int n = reach > 0 ? int(std::floor(reach / spacing)) : -1;
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j)
+        if (std::hypot(i * spacing, j * spacing) <= reach)
+          sites_.push_back({area.centre_x + i * spacing, area.centre_y + j * spacing});
+  } else {
+    const int nx = int(std::floor(2 * area.half_x / spacing)), ny = int(std::floor(2 * area.half_y / spacing));
+    for (int i = 0; i < nx; ++i)
+      for (int j = 0; j < ny; ++j)
+        sites_.push_back({area.centre_x - 0.5 * nx * spacing + (i + 0.5) * spacing,
+                          area.centre_y - 0.5 * ny * spacing + (j + 0.5) * spacing});
+  }
+  if (sites_.empty() && !grains_.empty())
+    throw InputError(cat("grain feeder: not one grain of bounding diameter ", 2 * bound_,
+                         " m fits the feed area; enlarge the container"));
+}
+
+std::size_t GrainFeeder::layers_needed() const {
+  return sites_.empty() ? 0 : (grains_.size() + sites_.size() - 1) / sites_.size();
+}
+
+std::size_t GrainFeeder::insert_layer(ParticleSystem& system, real z_bottom, const Vec3& velocity) {
+  auto uniform = [&] { return real(rng_() >> 11) * (1.0 / 9007199254740992.0); };
+  std::size_t n = 0;
+  for (const auto& site : sites_) {
+    if (done()) break;
+    const GrainSpec& g = grains_[next_];
+    const Vec3 x(site.first + jitter_ * (2 * uniform() - 1), site.second + jitter_ * (2 * uniform() - 1),
+                 z_bottom + bound_);
+    system.add_clump(scaled_[next_], g.shape, x, random_rotation(rng_), g.material, velocity);
+    classes_.push_back(g.class_id);
+    ++next_;
+    ++n;
+  }
+  return n;
+}
+
+real GrainFeeder::total_mass(const MaterialTable& materials) const {
+  real m = 0;
+  for (std::size_t k = 0; k < grains_.size(); ++k)
+    m += materials[grains_[k].material].density * scaled_[k].volume;
+  return m;
+}
+
+real highest_sphere_top(const ParticleSystem& system) {
+  real top = -std::numeric_limits<real>::infinity();
+  const auto& s = system.spheres;
+  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position[i].z() + s.radius[i]);
+  return top;
+}
+
+}  // namespace dem
