@@ -3,6 +3,7 @@
 add_library(coupling
   src/constriction.cc
   src/contact_network.cc
+  src/fields.cc
   src/resistor_network.cc
 )
 target_include_directories(coupling PUBLIC include)
