@@ -14,7 +14,8 @@ add_executable(anode
   pour/pour.cc
   conduct/conduct.cc
   vbd/vbd.cc
+  fit_burgers/fit_burgers.cc
   ${ANODE_SANITIZER_SOURCES}
 )
-target_link_libraries(anode anode_app_common dem fem coupling)
+target_link_libraries(anode anode_app_common dem models fem coupling)
 deal_ii_setup_target(anode)

@@ -6,12 +6,14 @@ namespace anode {
 Command pour_command();
 Command conduct_command();
 Command vbd_command();
+Command fit_burgers_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
       pour_command(),
       conduct_command(),
       vbd_command(),
+      fit_burgers_command(),
   };
   return all;
 }

@@ -8,6 +8,7 @@ endif()
 add_library(models
   src/burgers.cc
   src/burgers_fit.cc
+  src/sweep_csv.cc
 )
 target_include_directories(models PUBLIC include)
 target_link_libraries(models PUBLIC dem Eigen3::Eigen PRIVATE Ceres::ceres)

@@ -46,8 +46,10 @@ endif()
 anode_test_executable(apps_tests
   SOURCES
     apps/test_command_line.cc
-  LIBRARIES dem VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
+    apps/test_fit_burgers.cc
+  LIBRARIES dem models VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
 add_dependencies(apps_tests anode)
+target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
 
 # FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
 # resistor-network / constriction side of the coupling.
@@ -55,4 +57,5 @@ anode_test_executable(fem_tests SOURCES fem/test_conduction.cc LIBRARIES fem)
 anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc coupling/test_fields.cc LIBRARIES coupling)
 
 # Analytic material models and their fits (Burger's model, Ceres).
-anode_test_executable(models_tests SOURCES models/test_burgers.cc LIBRARIES models)
+anode_test_executable(models_tests SOURCES models/test_burgers.cc models/test_sweep_csv.cc LIBRARIES models)
+target_compile_definitions(models_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
