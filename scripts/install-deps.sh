@@ -13,6 +13,7 @@ packages=(
   libceres-dev            # least squares (rheology fits, close-the-loop)
   openmpi-bin libopenmpi-dev
   python3                 # plotting helpers fall back to gnuplot-free PNG writer
+  python3-matplotlib      # PNG plots of `anode study` (scripts/plot_study.py)
 )
 
 missing=()
