@@ -9,6 +9,12 @@ add_library(models
   src/burgers.cc
   src/burgers_fit.cc
   src/sweep_csv.cc
+  src/loop/analysis.cc
+  src/loop/dataset.cc
+  src/loop/family.cc
+  src/loop/json_value.cc
+  src/loop/report.cc
+  src/loop/synth.cc
 )
 target_include_directories(models PUBLIC include)
 target_link_libraries(models PUBLIC dem Eigen3::Eigen PRIVATE Ceres::ceres)
