@@ -15,6 +15,7 @@ add_library(dem
   src/io/run_directory.cc
   src/io/vtk_writer.cc
   src/neighbors/neighbor_list.cc
+  src/particles/clump_library.cc
   src/particles/clump_shapes.cc
   src/particles/clump_template.cc
   src/particles/insertion.cc
@@ -29,3 +30,18 @@ target_include_directories(dem PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_include_directories(dem SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${HDF5_C_LIBRARIES})
 target_compile_options(dem PRIVATE -Wall -Wextra)
+
+# dem_geometry: surface meshes (Assimp I/O), the grain shape generator, STL -> sphere-clump
+# fitting and the clump library loader (CGAL for hulls, inside tests and distance queries).
+# A separate target so that the core `dem` stays Eigen/HDF5/OpenMP only.
+anode_require(assimp libassimp-dev)
+anode_require(CGAL libcgal-dev)
+add_library(dem_geometry
+  src/geometry/clump_fit.cc
+  src/geometry/grain_shapes.cc
+  src/geometry/mesh_io.cc
+  src/geometry/triangle_mesh.cc
+)
+target_include_directories(dem_geometry PUBLIC include)
+target_link_libraries(dem_geometry PUBLIC dem PRIVATE assimp::assimp CGAL::CGAL)
+target_compile_options(dem_geometry PRIVATE -Wall -Wextra)

@@ -11,6 +11,7 @@ packages=(
   libvtk9-dev             # VTK XML reader used by the tests
   libgtest-dev libgmock-dev googletest
   libceres-dev            # least squares (rheology fits, close-the-loop)
+  libcgal-dev libassimp-dev  # dem_geometry: grain meshes (Assimp I/O), clump fitting (CGAL)
   openmpi-bin libopenmpi-dev
   python3                 # plotting helpers fall back to gnuplot-free PNG writer
   python3-matplotlib      # PNG plots of `anode study` (scripts/plot_study.py)

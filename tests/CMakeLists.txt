@@ -59,3 +59,6 @@ anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/t
 # Analytic material models and their fits (Burger's model, Ceres).
 anode_test_executable(models_tests SOURCES models/test_burgers.cc models/test_sweep_csv.cc models/test_loop.cc LIBRARIES models)
 target_compile_definitions(models_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
+
+# dem_geometry: meshes, grain shapes, STL -> clump fitting (CGAL, Assimp).
+anode_test_executable(geometry_tests SOURCES geometry/test_geometry.cc LIBRARIES dem_geometry)
