@@ -1,0 +1,87 @@
+// Grain feeder of the laboratory scenes: template scaling laws (volume ~ s^3, inertia ~ s^5),
+// every grain inserted with its volume-equivalent diameter, no overlap between grains of one
+// layer, and the total mass equal to the population's.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/particles/clump_shapes.h"
+#include "dem/scenes/grain_feed.h"
+#include "scene_helpers.h"
+
+namespace dem {
+namespace {
+
+TEST(VerificationGrainFeed, ScaledTemplateFollowsTheScalingLaws) {
+  const ClumpTemplate t = random_clump(8, 1e-3, 0.8e-3, 5, 120);
+  const real s = 1.7;
+  const ClumpTemplate a = scaled_template(t, s);
+  // Re-integrating the scaled spheres gives the scaled properties within the quadrature error
+  // (re-integration re-centres on its own quadrature centroid).
+  std::vector<MemberSphere> members = t.members;
+  for (auto& m : members) m.centre *= s, m.radius *= s;
+  const ClumpTemplate b = ClumpTemplate::from_spheres(members, 120);
+  EXPECT_NEAR(a.volume, b.volume, std::max(1e-4, 3 * t.volume_error) * b.volume);
+  EXPECT_NEAR(a.volume, s * s * s * t.volume, 1e-15);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.principal_inertia[k], b.principal_inertia[k], 2e-4 * b.principal_inertia[k]);
+  EXPECT_NEAR(a.bounding_radius, b.bounding_radius, 1e-4 * b.bounding_radius);
+  EXPECT_NEAR(equivalent_diameter(a), s * equivalent_diameter(t), 1e-15);
+}
+
+TEST(VerificationGrainFeed, LayersHoldEveryGrainWithItsDiameterAndNoOverlap) {
+  test::Scene sc;
+  Material m;
+  m.name = "coke";
+  m.density = 1377;
+  sc.materials.add(m);
+  sc.finalize();
+  std::vector<ClumpTemplate> library = {random_clump(6, 1e-3, 0.7e-3, 1, 80),
+                                        random_clump(10, 1e-3, 0.9e-3, 2, 80)};
+  std::vector<GrainSpec> grains;
+  real expected_mass = 0;
+  for (int k = 0; k < 50; ++k) {
+    const real d = 2.38e-3 + 2.38e-3 * (k % 7) / 6.0;
+    grains.push_back({std::uint32_t(k % 2), d, 0, k % 3});
+    expected_mass += 1377 * pi * d * d * d / 6;
+  }
+  FeedArea area;
+  area.radius = 0.0185;
+  GrainFeeder feeder(library, grains, area, 3);
+  ASSERT_GT(feeder.sites_per_layer(), 0u);
+  EXPECT_NEAR(feeder.total_mass(sc.materials), expected_mass, 1e-12 * expected_mass);
+  std::size_t layers = 0;
+  while (!feeder.done()) {
+    const real top = sc.system->n_spheres() ? highest_sphere_top(*sc.system) : 0;
+    EXPECT_GT(feeder.insert_layer(*sc.system, top + 1e-3), 0u);
+    ++layers;
+  }
+  EXPECT_EQ(layers, feeder.layers_needed());
+  ASSERT_EQ(sc.system->n_clumps(), grains.size());
+  EXPECT_NEAR(sc.system->total_mass(), expected_mass, 1e-9 * expected_mass);
+  const auto& c = sc.system->clumps;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    EXPECT_NEAR(std::cbrt(6 * c.mass[k] / (1377 * pi)), grains[k].diameter, 1e-12);
+    EXPECT_EQ(feeder.inserted_classes()[k], grains[k].class_id);
+  }
+  // Bounding spheres of different grains never intersect and lie inside the cylinder.
+  const real b = feeder.max_bounding_radius();
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    EXPECT_LE(std::hypot(c.position[i].x(), c.position[i].y()) + b, area.radius + 1e-12);
+    for (std::size_t j = i + 1; j < c.size(); ++j)
+      EXPECT_GE((c.position[i] - c.position[j]).norm(), 2 * b) << i << " " << j;
+  }
+}
+
+TEST(UnitGrainFeed, BadInputIsRejected) {
+  std::vector<ClumpTemplate> library = {random_clump(4, 1e-3, 0.5e-3, 1, 40)};
+  FeedArea area;
+  area.radius = 0.0185;
+  EXPECT_THROW(GrainFeeder({}, {{0, 1e-3, 0, 0}}, area, 1), InputError);
+  EXPECT_THROW(GrainFeeder(library, {{1, 1e-3, 0, 0}}, area, 1), InputError);
+  EXPECT_THROW(GrainFeeder(library, {{0, -1e-3, 0, 0}}, area, 1), InputError);
+  area.radius = 1e-3;  // smaller than one grain
+  EXPECT_THROW(GrainFeeder(library, {{0, 4e-3, 0, 0}}, area, 1), InputError);
+}
+
+}  // namespace
+}  // namespace dem
