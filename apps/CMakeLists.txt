@@ -15,8 +15,8 @@ add_executable(anode
   conduct/conduct.cc
   vbd/vbd.cc
   fit_burgers/fit_burgers.cc
-  shapes/shapes.cc
+  loop/loop.cc
   ${ANODE_SANITIZER_SOURCES}
 )
-target_link_libraries(anode anode_app_common dem dem_geometry models fem coupling)
+target_link_libraries(anode anode_app_common dem models fem coupling)
 deal_ii_setup_target(anode)

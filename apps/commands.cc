@@ -7,8 +7,8 @@ Command pour_command();
 Command conduct_command();
 Command vbd_command();
 Command fit_burgers_command();
-Command shapes_generate_command();
-Command shapes_convert_command();
+Command loop_command();
+Command loop_synth_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
@@ -16,8 +16,8 @@ const std::vector<Command>& commands() {
       conduct_command(),
       vbd_command(),
       fit_burgers_command(),
-      shapes_generate_command(),
-      shapes_convert_command(),
+      loop_command(),
+      loop_synth_command(),
   };
   return all;
 }
