@@ -16,7 +16,8 @@ add_executable(anode
   vbd/vbd.cc
   fit_burgers/fit_burgers.cc
   loop/loop.cc
+  shapes/shapes.cc
   ${ANODE_SANITIZER_SOURCES}
 )
-target_link_libraries(anode anode_app_common dem models fem coupling)
+target_link_libraries(anode anode_app_common dem dem_geometry models fem coupling)
 deal_ii_setup_target(anode)

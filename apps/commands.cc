@@ -9,6 +9,8 @@ Command vbd_command();
 Command fit_burgers_command();
 Command loop_command();
 Command loop_synth_command();
+Command shapes_generate_command();
+Command shapes_convert_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
@@ -18,6 +20,8 @@ const std::vector<Command>& commands() {
       fit_burgers_command(),
       loop_command(),
       loop_synth_command(),
+      shapes_generate_command(),
+      shapes_convert_command(),
   };
   return all;
 }

@@ -24,7 +24,7 @@ void print_usage() {
             << "       anode --help | --version\n\n"
             << "commands:\n";
   for (const auto& c : anode::commands())
-    std::cout << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ')
+    std::cout << "  " << c.name << std::string(c.name.size() < 16 ? 16 - c.name.size() : 1, ' ')
               << c.summary << '\n';
   std::cout << "\nWithout PARAMETER_FILE a command runs on its embedded defaults (print them with\n"
                "--print-parameters). Units are SI unless the parameter name says otherwise\n"
@@ -59,8 +59,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const anode::Command* command = nullptr;
+  std::size_t first_option = 1;  // two-word commands ("shapes generate") take two arguments
   for (const auto& c : anode::commands())
     if (c.name == args[0]) command = &c;
+  if (!command && args.size() > 1)
+    for (const auto& c : anode::commands())
+      if (c.name == args[0] + " " + args[1]) command = &c, first_option = 2;
   if (!command) {
     std::cerr << "anode: unknown command '" << args[0] << "' (see anode --help)\n";
     return 2;
@@ -72,7 +76,7 @@ int main(int argc, char** argv) {
   try {
     dealii::ParameterHandler prm;
     command->declare_parameters(prm);
-    for (std::size_t k = 1; k < args.size(); ++k) {
+    for (std::size_t k = first_option; k < args.size(); ++k) {
       const std::string& a = args[k];
       if (a == "--help" || a == "-h") {
         if (root) print_command_help(*command);
