@@ -31,6 +31,7 @@ anode_test_executable(dem_tests
     dem/test_dynamics.cc
     dem/test_restart.cc
     dem/test_bed_analysis.cc
+    dem/test_grain_feed.cc
     dem/test_recipe.cc
   LIBRARIES dem)
 target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
