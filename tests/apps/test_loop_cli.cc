@@ -1,0 +1,102 @@
+// `anode loop` and `anode loop-synth` as a user meets them: a synthetic rheology dataset with
+// an undeclared temperature shift is traced to that effect with the CV RMSE at least halved;
+// bad datasets exit with code 2, name the column or row, and leave no output directory.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "models/loop/json_value.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch() {
+  const fs::path dir = fs::temp_directory_path() / ("anode_loop_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+Result anode(const std::string& args) {
+  const char* binary = std::getenv("ANODE_BINARY");
+  EXPECT_NE(binary, nullptr) << "ANODE_BINARY is not set (run through ctest)";
+  static int call = 0;
+  const fs::path base = scratch() / ("call" + std::to_string(call++));
+  const std::string cmd = std::string(binary ? binary : "anode") + " " + args + " > " + base.string() +
+                          ".out 2> " + base.string() + ".err";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(base.string() + ".out"), slurp(base.string() + ".err")};
+}
+
+void replace_in(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string s = slurp(file);
+  const auto pos = s.find(from);
+  ASSERT_NE(pos, std::string::npos) << from;
+  s.replace(pos, from.size(), to);
+  std::ofstream(file) << s;
+}
+
+TEST(ValidationLoopCommand, SyntheticTemperatureShiftIsTracedAndReported) {
+  const fs::path data = scratch() / "ds", out = scratch() / "out";
+  fs::remove_all(data);
+  fs::remove_all(out);
+  const Result s = anode("loop-synth --quiet --out " + data.string() +
+                         " --set Synth/family=rheology --set Synth/effect=rheology.temperature_shift --set Synth/seed=5");
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(slurp(data / "dataset.json").find("temperature_shift"), std::string::npos);
+  const Result r = anode("loop --data " + data.string() + " --out " + out.string() + " --set Loop/plots=false");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"report.json", "report.md", "residuals.csv", "run.json"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto report = models::loop::JsonValue::parse_file((out / "report.json").string());
+  ASSERT_NE(report.find("selected_effect"), nullptr);
+  EXPECT_EQ(report.find("selected_effect")->text(), "rheology.temperature_shift");
+  EXPECT_TRUE(report.find("systematic_residual")->boolean());
+  const double before = report.find("baseline")->find("cv_rmse")->number();
+  const double after = report.find("corrected")->find("cv_rmse")->number();
+  EXPECT_LE(after, 0.5 * before);
+  const auto* ea = report.find("corrected")->find("params")->find("activation_energy_kJ_mol");
+  ASSERT_NE(ea, nullptr);
+  EXPECT_LE(std::abs(ea->find("value")->number() - 120), 2 * ea->find("sigma")->number());
+  EXPECT_FALSE(report.find("candidates")->elements().empty());
+}
+
+TEST(UnitLoopCommand, BadDatasetWritesNothing) {
+  const fs::path data = scratch() / "bad", out = scratch() / "bad_out";
+  fs::remove_all(data);
+  fs::remove_all(out);
+  ASSERT_EQ(anode("loop-synth --out " + data.string() + " --set Synth/family=packing --set Synth/rows=12").code, 0);
+  replace_in(data / "dataset.json", "\"w_6_14\"", "\"w_6_16\"");
+  Result r = anode("loop --data " + data.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("column 'w_6_16': no such column"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  replace_in(data / "dataset.json", "\"w_6_16\"", "\"w_6_14\"");
+  replace_in(data / "dataset.json", "\"unit\": \"g/cm3\"", "\"unit\": \"Ohm m\"");
+  r = anode("loop --data " + data.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("unit 'Ohm m' does not match quantity 'bulk_density'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = anode("loop --out " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
