@@ -33,7 +33,8 @@ anode_test_executable(dem_tests
     dem/test_bed_analysis.cc
     dem/test_grain_feed.cc
     dem/test_recipe.cc
-  LIBRARIES dem)
+    dem/test_burgers_contact.cc
+  LIBRARIES dem models)  # models: closed-form Burger's responses (test side only; dem has no Ceres)
 target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 # The thesis reference tables (recipes, size fractions) live beside the checkout.
 set(ANODE_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH

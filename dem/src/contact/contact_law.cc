@@ -1,5 +1,9 @@
 #include "dem/contact/contact_law.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "dem/core/error.h"
 
 namespace dem {
@@ -7,11 +11,41 @@ namespace dem {
 NormalModel ContactModelChoice::parse_normal(const std::string& name) {
   if (name == LinearSpringDashpot::name) return NormalModel::linear;
   if (name == HertzMindlin::name) return NormalModel::hertz;
-  throw InputError(cat("unknown normal contact model '", name, "': expected linear or hertz"));
+  if (name == BurgersContactLaw<false>::name) return NormalModel::burgers;
+  throw InputError(cat("unknown normal contact model '", name, "': expected linear, hertz or burgers"));
+}
+
+std::size_t ContactModelChoice::history_size(const MaterialTable& materials) const {
+  if (!uses_burgers(materials)) return history_size();
+  for (std::size_t a = 0; a < materials.size(); ++a)
+    for (std::size_t b = 0; b < materials.size(); ++b) {
+      const PairParameters& p = materials.pair(a, b);
+      const NormalModel m = p.normal_model == NormalModel::pair_default ? normal : p.normal_model;
+      if (m == NormalModel::burgers && !p.burgers_normal.valid())
+        throw InputError(cat("contact model burgers for materials '", materials[a].name, "' and '",
+                             materials[b].name, "': neither has Burger's parameters (set them on a "
+                             "material, e.g. the pitch, or choose linear/hertz)"));
+    }
+  return BurgersContactLaw<false>::history_size;
+}
+
+real burgers_critical_time_step(const MaterialTable& materials, NormalModel default_model, real largest_radius,
+                                real smallest_mass) {
+  real km = 0;
+  for (std::size_t a = 0; a < materials.size(); ++a)
+    for (std::size_t b = 0; b < materials.size(); ++b) {
+      const PairParameters& p = materials.pair(a, b);
+      if ((p.normal_model == NormalModel::pair_default ? default_model : p.normal_model) != NormalModel::burgers)
+        continue;
+      km = std::max({km, p.burgers_normal.maxwell_stiffness, p.burgers_tangential.maxwell_stiffness});
+    }
+  if (km <= 0) return std::numeric_limits<real>::infinity();
+  return 2 * std::sqrt(0.5 * smallest_mass / (4 * largest_radius * km));
 }
 
 std::string ContactModelChoice::describe() const {
-  return std::string(normal == NormalModel::linear ? "linear spring-dashpot" : "Hertz-Mindlin") +
+  const char* names[] = {"linear spring-dashpot", "Hertz-Mindlin", "pairwise", "Burger's viscoelastic"};
+  return std::string(names[int(normal)]) +
          " + Coulomb tangential spring" + (rolling ? " + constant rolling torque" : "");
 }
 

@@ -43,7 +43,17 @@ int team_size() {
 // (static dispatch in the hot loop, style G3). Pairwise model overrides take the branching law.
 template <class F>
 void with_law(const ContactModelChoice& c, const MaterialTable& materials, F&& f) {
-  if (materials.has_pairwise_models()) {
+  if (c.uses_burgers(materials)) {  // Burger's pitch contacts (alone, or mixed with elastic pairs)
+    const bool only_burgers = materials.all_pairs_use(NormalModel::burgers, c.normal);
+    if (only_burgers && c.rolling)
+      f(BurgersContactLaw<true>{});
+    else if (only_burgers)
+      f(BurgersContactLaw<false>{});
+    else if (c.rolling)
+      f(PairwiseContactLaw<true, true>{c.normal});
+    else
+      f(PairwiseContactLaw<false, true>{c.normal});
+  } else if (materials.has_pairwise_models()) {
     if (c.rolling)
       f(PairwiseContactLaw<true>{c.normal});
     else
@@ -156,6 +166,10 @@ real Simulation::critical_time_step() const {
     // Two bodies of the smallest contact mass: omega^2 = k / m*, m* = m/2; dt_crit = 2/omega.
     dt = 2 * std::sqrt(0.5 * system_.smallest_contact_mass() / k_max);
   }
+  if (settings_.contact.uses_burgers(m))  // instantaneous stiffness 4 R* Km of the largest contact
+    dt = std::min(dt, burgers_critical_time_step(m, settings_.contact.normal,
+                                                *std::max_element(system_.spheres.radius.begin(), system_.spheres.radius.end()),
+                                                system_.smallest_contact_mass()));
   if (uses_hertz) {
     // Rayleigh step of the particle materials (walls are geometry; their modulus may be huge).
     const SphereArrays& s = system_.spheres;
@@ -172,7 +186,7 @@ real Simulation::critical_time_step() const {
 void Simulation::setup() {
   if (ready_) return;
   validate_scene();
-  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size());
+  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size(system_.materials()));
   neighbors_->build(system_, walls_);
   compute_forces(0);
   ready_ = true;
@@ -181,7 +195,7 @@ void Simulation::setup() {
 void Simulation::setup_from_restart(real skin, NeighborList::State neighbor_state) {
   settings_.skin = skin;
   validate_scene();
-  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size());
+  neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size(system_.materials()));
   neighbors_->set_state(std::move(neighbor_state));
   ready_ = true;
 }

@@ -176,7 +176,7 @@ void load_checkpoint(Simulation& sim, const std::filesystem::path& path) {
     walls[w].torque = wt[w];
   }
 
-  if (std::size_t(h5.attribute_int64("history_size")) != sim.settings().contact.history_size())
+  if (std::size_t(h5.attribute_int64("history_size")) != sim.settings().contact.history_size(sim.system().materials()))
     throw InputError(cat(path, ": contact history size differs (another contact law?)"));
   NeighborList::State nl;
   nl.first = h5.read_uint32("neighbors/first");

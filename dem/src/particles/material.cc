@@ -1,7 +1,9 @@
 #include "dem/particles/material.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "dem/core/error.h"
 
@@ -18,6 +20,21 @@ void check_range(const std::string& material, const char* name, real value, real
 constexpr real big = std::numeric_limits<real>::max();
 
 real series(real a, real b) { return a * b / (a + b); }
+
+// Eq 7.15 applied to macro values of two Burger's materials: 2 PA PB / (PA + PB).
+BurgersElements harmonic(const BurgersElements& a, const BurgersElements& b) {
+  auto h = [](real x, real y) { return 2 * x * y / (x + y); };
+  return {h(a.maxwell_stiffness, b.maxwell_stiffness), h(a.maxwell_viscosity, b.maxwell_viscosity),
+          h(a.kelvin_stiffness, b.kelvin_stiffness), h(a.kelvin_viscosity, b.kelvin_viscosity)};
+}
+
+void set_burgers(PairParameters& p, const BurgersMaterial& m) {
+  p.normal_model = NormalModel::burgers;
+  p.burgers_normal = m.normal;
+  p.burgers_tangential = m.tangential;
+  p.tensile_strength = m.tensile_strength;
+  p.shear_strength = m.shear_strength;
+}
 }  // namespace
 
 void Material::validate() const {
@@ -30,12 +47,38 @@ void Material::validate() const {
   check_range(name, "restitution", restitution, 0, 1, true);
   check_range(name, "rolling_friction", rolling_friction, 0, 10);
   check_range(name, "tangential_damping_ratio", tangential_damping_ratio, 0, 10);
+  if (burgers) {
+    const std::pair<const char*, const BurgersElements*> directions[] = {{"normal", &burgers->normal},
+                                                                          {"tangential", &burgers->tangential}};
+    for (const auto& [dir, e] : directions) {
+      check_range(name, cat("burgers ", dir, " Km [Pa]").c_str(), e->maxwell_stiffness, 0, big, true);
+      check_range(name, cat("burgers ", dir, " Cm [Pa.s]").c_str(), e->maxwell_viscosity, 0, big, true);
+      check_range(name, cat("burgers ", dir, " Kk [Pa]").c_str(), e->kelvin_stiffness, 0, big, true);
+      check_range(name, cat("burgers ", dir, " Ck [Pa.s]").c_str(), e->kelvin_viscosity, 0, big, true);
+    }
+    if (!(burgers->tensile_strength > 0))
+      throw InputError(cat("material '", name, "': tensile_strength = ", burgers->tensile_strength, " Pa must be > 0"));
+    if (!(burgers->shear_strength >= 0))
+      throw InputError(cat("material '", name, "': shear_strength = ", burgers->shear_strength, " Pa must be >= 0"));
+  }
 }
 
 bool MaterialTable::has_pairwise_models() const {
   for (const auto& p : pairs_)
     if (p.normal_model != NormalModel::pair_default) return true;
   return false;
+}
+
+bool MaterialTable::uses_model(NormalModel model, NormalModel default_model) const {
+  for (const auto& p : pairs_)
+    if ((p.normal_model == NormalModel::pair_default ? default_model : p.normal_model) == model) return true;
+  return false;
+}
+
+bool MaterialTable::all_pairs_use(NormalModel model, NormalModel default_model) const {
+  for (const auto& p : pairs_)
+    if ((p.normal_model == NormalModel::pair_default ? default_model : p.normal_model) != model) return false;
+  return !pairs_.empty();
 }
 
 real linear_damping_factor(real e) {
@@ -93,6 +136,16 @@ void MaterialTable::finalize() {
       p.restitution = 0.5 * (A.restitution + B.restitution);
       p.rolling_friction = 0.5 * (A.rolling_friction + B.rolling_friction);
       p.tangential_damping_ratio = 0.5 * (A.tangential_damping_ratio + B.tangential_damping_ratio);
+      // Burger's pairs (thesis fig. 8.1): pitch-pitch and coke-pitch viscoelastic, coke-coke elastic.
+      if (A.burgers && B.burgers) {
+        set_burgers(p, *A.burgers);
+        p.burgers_normal = harmonic(A.burgers->normal, B.burgers->normal);
+        p.burgers_tangential = harmonic(A.burgers->tangential, B.burgers->tangential);
+        p.tensile_strength = std::min(A.burgers->tensile_strength, B.burgers->tensile_strength);
+        p.shear_strength = std::min(A.burgers->shear_strength, B.burgers->shear_strength);
+      } else if (A.burgers || B.burgers) {
+        set_burgers(p, A.burgers ? *A.burgers : *B.burgers);
+      }
     }
   for (const auto& o : overrides_) {
     const auto a = index_of(o.material_a), b = index_of(o.material_b);
@@ -103,7 +156,11 @@ void MaterialTable::finalize() {
       if (o.normal_stiffness) p->normal_stiffness = *o.normal_stiffness;
       if (o.tangential_stiffness) p->tangential_stiffness = *o.tangential_stiffness;
       if (o.normal_model) p->normal_model = *o.normal_model;
+      if (o.burgers) set_burgers(*p, *o.burgers);
     }
+    if (o.normal_model == NormalModel::burgers && !pairs_[a * n + b].burgers_normal.valid())
+      throw InputError(cat("pair ", o.material_a, "-", o.material_b, ": normal model burgers needs Burger's "
+                           "parameters on one of the materials or in the override"));
     if (o.friction && (*o.friction < 0 || *o.friction > 10))
       throw InputError(cat("pair ", o.material_a, "-", o.material_b, ": friction = ", *o.friction,
                            " must be in [0, 10]"));

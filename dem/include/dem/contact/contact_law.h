@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/contact/burgers_model.h"
 #include "dem/contact/contact_geometry.h"
 #include "dem/contact/normal_model_kind.h"
 #include "dem/contact/normal_models.h"
@@ -46,22 +47,41 @@ struct ContactLaw {
 struct ContactModelChoice {
   NormalModel normal = NormalModel::linear;
   bool rolling = false;
+  /// History stride of the elastic laws (Coulomb spring).
   std::size_t history_size() const { return CoulombTangential::history_size; }
-  /// "linear" or "hertz"; throws InputError listing the valid names otherwise.
+  /// History stride of the law dispatched for `materials`: the largest of the laws in use
+  /// (Burger's contacts need 9 doubles, elastic ones 3; mixed pairs share the stride 9).
+  /// Throws InputError if a Burger's pair (or a Burger's default) lacks parameters.
+  std::size_t history_size(const MaterialTable& materials) const;
+  /// True if some contact pair uses the Burger's law.
+  bool uses_burgers(const MaterialTable& materials) const {
+    return materials.uses_model(NormalModel::burgers, normal);
+  }
+  /// "linear", "hertz" or "burgers"; throws InputError listing the valid names otherwise.
   static NormalModel parse_normal(const std::string& name);
-  static std::vector<std::string> normal_names() { return {"linear", "hertz"}; }
+  static std::vector<std::string> normal_names() { return {"linear", "hertz", "burgers"}; }
   std::string describe() const;
 };
 
+/// Critical time step of the Burger's contacts: the instantaneous (Maxwell) spring of the
+/// stiffest contact, k = 4 R* Km with R* <= the largest radius (a wall contact), acting on
+/// half the smallest contact mass: dt = 2 sqrt(m / (2 k)) [s].
+real burgers_critical_time_step(const MaterialTable& materials, NormalModel default_model, real largest_radius,
+                                real smallest_mass);
+
 /// Evaluates whichever normal model each material pair selected (the pair's own, or the
 /// default): one predictable branch per contact, used only when pairs differ.
-template <bool with_rolling>
+/// With `with_burgers`, Burger's pairs are evaluated too and the stride is the Burger's one.
+template <bool with_rolling, bool with_burgers = false>
 struct PairwiseContactLaw {
-  static constexpr std::size_t history_size = CoulombTangential::history_size;
+  static constexpr std::size_t history_size =
+      with_burgers ? BurgersContactLaw<with_rolling>::history_size : CoulombTangential::history_size;
   NormalModel default_model;
   ContactForce operator()(const ContactGeometry& g, const ContactKinematics& k,
                           const PairParameters& p, real* history) const {
     const NormalModel m = p.normal_model == NormalModel::pair_default ? default_model : p.normal_model;
+    if constexpr (with_burgers)
+      if (m == NormalModel::burgers) return BurgersContactLaw<with_rolling>::evaluate(g, k, p, history);
     if (m == NormalModel::hertz)
       return ContactLaw<HertzMindlin, with_rolling>::evaluate(g, k, p, history);
     return ContactLaw<LinearSpringDashpot, with_rolling>::evaluate(g, k, p, history);

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/contact/burgers_parameters.h"
 #include "dem/contact/normal_model_kind.h"
 #include "dem/core/types.h"
 
@@ -22,6 +23,9 @@ struct Material {
   real restitution = 0.5;              ///< coefficient of restitution e in (0, 1]
   real rolling_friction = 0.0;         ///< rolling resistance coefficient mu_r [-] (0 = off)
   real tangential_damping_ratio = 0.5; ///< c_t / c_n [-]
+  /// Burger's viscoelastic material (pitch): every pair with this material uses the Burger's
+  /// contact law with these macroscale parameters (coke-coke stays elastic; thesis fig. 8.1).
+  std::optional<BurgersMaterial> burgers;
 
   /// Throws InputError naming the parameter if a value is out of its physical range.
   void validate() const;
@@ -46,6 +50,12 @@ struct PairParameters {
   real hertz_damping;
   /// Normal model of this pair (pair_default = the simulation's choice).
   NormalModel normal_model = NormalModel::pair_default;
+  /// Burger's law: macroscale pair values P_pair [Pa, Pa.s]; the contact uses 4 R* P_pair
+  /// (eqs 7.14-7.15, see burgers_model.h). Both materials Burger's: 2 PA PB / (PA + PB);
+  /// one of them: its own values (the elastic partner is rigid).
+  BurgersElements burgers_normal, burgers_tangential;
+  real tensile_strength = 0;  ///< sigma_t [Pa] (weaker of the two materials)
+  real shear_strength = 0;    ///< tau_c [Pa]
 };
 
 /// Named overrides of one material pair that beat the mixing rule (e.g. coke-wall friction).
@@ -54,6 +64,7 @@ struct PairOverride {
   std::optional<real> friction, restitution, rolling_friction, normal_stiffness,
       tangential_stiffness;
   std::optional<NormalModel> normal_model;  ///< e.g. Hertz for coke-wall, linear elsewhere
+  std::optional<BurgersMaterial> burgers;   ///< Burger's values of the pair (sets normal_model)
 };
 
 /// Table of PairParameters for every ordered material pair, built once.
@@ -74,6 +85,10 @@ class MaterialTable {
   bool finalized() const { return !pairs_.empty(); }
   /// True if some pair overrides the normal model.
   bool has_pairwise_models() const;
+  /// True if some pair uses `model`, or (for pair_default pairs) `default_model` is `model`.
+  bool uses_model(NormalModel model, NormalModel default_model) const;
+  /// True if every pair uses `model` (pair_default pairs: `default_model`).
+  bool all_pairs_use(NormalModel model, NormalModel default_model) const;
 
  private:
   std::vector<Material> materials_;
