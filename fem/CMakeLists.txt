@@ -3,6 +3,7 @@
 add_library(fem
   src/conduction/conduction_solver.cc
   src/conduction/layered_conductivity.cc
+  src/conduction/sphere_contact_cell.cc
   src/conduction/voxel_conductivity.cc
 )
 target_include_directories(fem PUBLIC include)

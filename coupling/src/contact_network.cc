@@ -32,12 +32,34 @@ ResistorNetwork ContactNetwork::resistor_network() const {
   return net;
 }
 
+std::vector<double> body_radii(const dem::Simulation& sim) {
+  const auto& ps = sim.system();
+  const auto& s = ps.spheres;
+  std::vector<double> r(ps.n_bodies(), 0.0);
+  std::size_t free_index = ps.n_clumps();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s.clump[i] < 0) {
+      r[free_index++] = s.radius[i];
+    } else {
+      const std::size_t c = std::size_t(s.clump[i]);
+      if (r[c] == 0) {
+        const double rho = ps.materials()[s.material[i]].density * ps.density_scale();
+        r[c] = std::cbrt(3 * ps.clumps.mass[c] / (4 * 3.14159265358979323846 * rho));
+      }
+    }
+  }
+  return r;
+}
+
 ContactNetwork build_contact_network(const dem::Simulation& sim, const GrainConduction& g,
                                      const std::string& high_wall, const std::string& ground_wall) {
   for (const double v : {g.resistivity, g.electrode_resistivity, g.youngs_modulus,
                          g.electrode_youngs_modulus})
     if (!(v > 0) || !std::isfinite(v))
       throw dem::InputError("grain conduction constants (resistivities, moduli) must be > 0");
+  if (!(g.force_scale > 0) || !(g.bulk_coefficient >= 0))
+    throw dem::InputError("grain conduction: force_scale must be > 0 and bulk_coefficient >= 0");
+  const std::vector<double> radius_of_body = body_radii(sim);
   const auto& ps = sim.system();
   const auto& s = ps.spheres;
   const std::size_t high = dem::find_wall(sim.walls(), high_wall);
@@ -76,13 +98,19 @@ ContactNetwork build_contact_network(const dem::Simulation& sim, const GrainCond
     const double r_star = wall ? ri : ri * s.radius[std::size_t(c.sphere_j)] /
                                           (ri + s.radius[std::size_t(c.sphere_j)]);
     const double a = g.radius_model == ContactRadiusModel::hertz_from_force
-                         ? hertz_contact_radius(c.normal_force, r_star, wall ? e_wall : e_grain)
+                         ? hertz_contact_radius(g.force_scale * c.normal_force, r_star,
+                                                wall ? e_wall : e_grain)
                          : std::sqrt(r_star * c.overlap);
     if (!(a > 0)) continue;  // a contact pulled into tension by its dashpot carries no current
-    const double conductance =
+    double conductance =
         wall ? holm_constriction_conductance(a, g.resistivity, g.electrode_resistivity)
              : holm_constriction_conductance(a, g.resistivity);
-    out.contacts.push_back({node[c.sphere_i], b, c.normal_force, a, conductance});
+    if (g.bulk_coefficient > 0) {
+      double bulk = g.bulk_coefficient * g.resistivity / (2 * radius_of_body[node[c.sphere_i]]);
+      if (!wall) bulk += g.bulk_coefficient * g.resistivity / (2 * radius_of_body[b]);
+      conductance = 1.0 / (1.0 / conductance + bulk);
+    }
+    out.contacts.push_back({node[c.sphere_i], b, g.force_scale * c.normal_force, a, conductance});
   }
   return out;
 }

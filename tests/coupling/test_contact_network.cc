@@ -70,6 +70,19 @@ TEST(VerificationContactNetwork, ChainBetweenPlungersIsSeriesOfConstrictions) {
   const ContactNetwork net2 = build_contact_network(sim, geometric, "plunger", "floor");
   EXPECT_NEAR(net2.mean_grain_contact_radius(), std::sqrt(r / 2 * overlap), 1e-6 * std::sqrt(r / 2 * overlap));
   EXPECT_THROW(build_contact_network(sim, g, "lid", "floor"), dem::InputError);
+
+  // Bulk path: every grain adds beta rho / (2 r) to each of its contacts, i.e. beta rho / r per
+  // grain with two contacts (the FE single-grain term of docs/conduction.md 6.4).
+  GrainConduction bulk = g;
+  bulk.bulk_coefficient = 0.3;
+  ResistorNetwork rb = build_contact_network(sim, bulk, "plunger", "floor").resistor_network();
+  rb.solve(1.0);
+  EXPECT_NEAR(rb.effective_conductance() * (resistance + n * 0.3 * g.resistivity / r), 1, 1e-10);
+  // Stress scaling: forces x s give radii x s^(1/3).
+  GrainConduction scaled = g;
+  scaled.force_scale = 8;
+  EXPECT_NEAR(build_contact_network(sim, scaled, "plunger", "floor").mean_grain_contact_radius(),
+              2 * a_pp, 1e-9 * a_pp);
 }
 
 }  // namespace

@@ -236,3 +236,44 @@ TEST(UnitVoxelConductivity, LooksUpTheVoxelHoldingThePoint) {
 }
 
 }  // namespace
+
+// @sect3{Two grains joined by a contact spot: the simple cubic array}
+//
+// fem::conduction::solve_sphere_contact_cell (one octant of the unit cell, disc electrode of
+// radius a on the contact plane, mesh refined around the rim). Holm's asymptote: the cell
+// resistance (one grain, one contact) tends to rho / (2 a), sigma_eff / sigma to a / R. The
+// remainder is the grain's bulk path beta rho / R; the sweep (tests/fem/sc_array_sweep.cc,
+// docs/conduction.md 6.4) gives beta = 0.22-0.53 for a/R = 0.02-0.2, used as beta = 0.3.
+#include "fem/conduction/sphere_contact_cell.h"
+
+namespace fem::conduction {
+namespace {
+
+TEST(VerificationSphereContact, SmallContactApproachesTheHolmConstriction) {
+  SphereContactCellParameters p;
+  p.contact_radius = 0.02;  // R = 1
+  p.rim_refinements = 11;
+  p.surface_refinements = 2;
+  const SphereContactCellResult r = solve_sphere_contact_cell(MPI_COMM_WORLD, p);
+  // R_cell = rho/(2a) (1 + 2 beta a/R): within 3 % of Holm and above it (the bulk adds).
+  EXPECT_GT(r.cell_resistance / r.holm_resistance, 1.0);
+  EXPECT_LT(r.cell_resistance / r.holm_resistance, 1.03);
+  EXPECT_NEAR(r.conductivity_ratio / 0.02, 1.0, 0.03);
+}
+
+TEST(VerificationSphereContact, BulkPathOfALargeContactMatchesTheNetworkTerm) {
+  SphereContactCellParameters p;
+  p.contact_radius = 0.2;
+  p.rim_refinements = 6;
+  p.surface_refinements = 2;
+  const SphereContactCellResult r = solve_sphere_contact_cell(MPI_COMM_WORLD, p);
+  const double beta = (r.cell_resistance - r.holm_resistance) * p.radius / p.resistivity;
+  EXPECT_GT(beta, 0.15);
+  EXPECT_LT(beta, 0.45);
+  // The network conductance with beta = 0.3 is within 4 % of the FE cell on this coarse mesh
+  // (2.9 % converged, docs/conduction.md 6.4).
+  EXPECT_NEAR((r.holm_resistance + 0.3 * p.resistivity / p.radius) / r.cell_resistance, 1.0, 0.04);
+}
+
+}  // namespace
+}  // namespace fem::conduction

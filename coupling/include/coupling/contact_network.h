@@ -29,6 +29,16 @@ struct GrainConduction {
   double electrode_youngs_modulus = 7e10;  ///< [Pa]
   double electrode_poisson_ratio = 0.33;   ///< [-]
   ContactRadiusModel radius_model = ContactRadiusModel::hertz_from_force;
+  /// Multiplies the DEM contact forces before the Hertz radius is computed. A bed of linear
+  /// springs compressed to sigma / s carries, at the same overlaps, 1/s of the forces of a bed
+  /// of springs s k_n at sigma, so a study that runs the DEM at the stress divided by s sets
+  /// force_scale = s (docs/conduction.md, section 7).
+  double force_scale = 1.0;
+  /// Bulk-path coefficient beta: a grain of radius R_g adds beta rho / (2 R_g) in series to each
+  /// of its contacts, so that a chain of grains with two contacts each has the FE single-grain
+  /// resistance rho/(2a) + beta rho / R per grain (derived from fem::conduction::
+  /// solve_sphere_contact_cell, docs/conduction.md section 6.4). 0 = constriction only.
+  double bulk_coefficient = 0.0;
 };
 
 /// One conducting contact of the network.
@@ -52,6 +62,9 @@ struct ContactNetwork {
 
 /// Hertz contact radius a = (3 F R* / (4 E*))^{1/3}; 0 for F <= 0.
 double hertz_contact_radius(double normal_force, double effective_radius, double effective_modulus);
+
+/// Volume-equivalent radius of every body (clump: (3 m / (4 pi rho))^(1/3)) [m].
+std::vector<double> body_radii(const dem::Simulation& sim);
 
 /// Builds the network from the current state of `sim`. Contacts with walls other than the two
 /// electrodes do not conduct (insulating side walls). Throws dem::InputError if a wall name is

@@ -145,10 +145,39 @@ void ConductionSolver::make_grid() {
   GridGenerator::subdivided_hyper_rectangle(triangulation_, repetitions, Point<dim>(),
                                             parameters_.box_size, /*colorize=*/true);
   triangulation_.refine_global(parameters_.n_global_refinements);
+  if (parameters_.refine_cell)
+    for (unsigned int k = 0; k < parameters_.n_pre_refinements; ++k) {
+      for (const auto& cell : triangulation_.active_cell_iterators())
+        if (cell->is_locally_owned() && parameters_.refine_cell(cell->center(), cell->diameter()))
+          cell->set_refine_flag();
+      triangulation_.execute_coarsening_and_refinement();
+    }
+}
+
+// Boundary ids from the colorized box, optionally re-marked by the user's rule. The colorized
+// id of a face follows from its position (faces are axis-parallel), so re-marking after a
+// refinement starts from the right value even where a parent face was re-marked.
+void ConductionSolver::mark_boundaries() {
+  if (!parameters_.boundary_id) return;
+  const double tol = 1e-10 * parameters_.box_size.norm();
+  for (const auto& cell : triangulation_.active_cell_iterators()) {
+    if (cell->is_artificial()) continue;
+    for (const unsigned int f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary()) continue;
+      const Point<dim> c = cell->face(f)->center();
+      types::boundary_id colour = 0;
+      for (unsigned int d = 0; d < dim; ++d) {
+        if (std::abs(c[d]) < tol) colour = types::boundary_id(2 * d);
+        if (std::abs(c[d] - parameters_.box_size[d]) < tol) colour = types::boundary_id(2 * d + 1);
+      }
+      cell->face(f)->set_boundary_id(parameters_.boundary_id(c, colour));
+    }
+  }
 }
 
 void ConductionSolver::setup_system() {
   TimerOutput::Scope t(computing_timer_, "setup");
+  mark_boundaries();
   dof_handler_.distribute_dofs(fe_);
   locally_owned_dofs_ = dof_handler_.locally_owned_dofs();
   DoFTools::extract_locally_relevant_dofs(dof_handler_, locally_relevant_dofs_);

@@ -31,6 +31,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ struct ConductionParameters {
   double solver_tolerance = 1e-12;     ///< CG stops at |r| <= tol |b| (relative)
   unsigned int max_iterations = 2000;  ///< CG iteration limit
   bool verbose = false;                ///< progress and timing on rank 0 (pcout)
+  /// Geometric pre-refinement: before the first solve, `n_pre_refinements` times, every cell
+  /// for which refine_cell(centre, diameter) is true is refined (e.g. around a contact rim).
+  std::function<bool(const dealii::Point<3>&, double)> refine_cell;
+  unsigned int n_pre_refinements = 0;
+  /// Optional re-marking of boundary faces: boundary_id(face centre, colorized id) gives the id
+  /// used for the electrodes (e.g. to shrink the top electrode to a contact disc and mark the
+  /// rest of the face with an id that has no Dirichlet data, i.e. insulated). Re-applied after
+  /// every refinement.
+  std::function<dealii::types::boundary_id(const dealii::Point<3>&, dealii::types::boundary_id)>
+      boundary_id;
 };
 
 /// What one solve produced (one entry per refinement cycle).
@@ -121,6 +132,7 @@ class ConductionSolver {
 
  private:
   void make_grid();
+  void mark_boundaries();
   void setup_system();
   void assemble_system();
   unsigned int solve();
