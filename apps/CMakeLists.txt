@@ -14,6 +14,8 @@ add_executable(anode
   pour/pour.cc
   conduct/conduct.cc
   vbd/vbd.cc
+  tilt/tilt.cc
+  repose/repose.cc
   fit_burgers/fit_burgers.cc
   loop/loop.cc
   shapes/shapes.cc

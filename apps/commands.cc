@@ -6,6 +6,8 @@ namespace anode {
 Command pour_command();
 Command conduct_command();
 Command vbd_command();
+Command tilt_command();
+Command repose_command();
 Command fit_burgers_command();
 Command loop_command();
 Command loop_synth_command();
@@ -17,6 +19,8 @@ const std::vector<Command>& commands() {
       pour_command(),
       conduct_command(),
       vbd_command(),
+      tilt_command(),
+      repose_command(),
       fit_burgers_command(),
       loop_command(),
       loop_synth_command(),

@@ -3,6 +3,9 @@
 #include "common/parameters.h"
 #include "common/scene_parameters.h"
 #include "dem/core/error.h"
+#include <map>
+
+#include "dem/particles/clump_library.h"
 #include "dem/particles/clump_shapes.h"
 
 namespace anode {
@@ -26,9 +29,12 @@ void declare_grain_sample(ParameterHandler& prm, double sample_mass_g,
   prm.leave_subsection();
 
   prm.enter_subsection("Shapes");
-  declare_choice(prm, "library", "random_clumps", "random_clumps",
+  declare_choice(prm, "library", "random_clumps", "random_clumps|directory",
                  "Shape library: random_clumps = n equal spheres with centres uniform in a ball "
-                 "(dem::random_clump); the coke library of meshes/coke replaces it when available.");
+                 "(dem::random_clump); directory = converted clump libraries per fraction, "
+                 "<directory>/<fraction>/clumps.csv (the coke library of meshes/coke).");
+  declare_text(prm, "directory", "meshes/coke",
+               "With library = directory: folder holding one clump library per sieve fraction.");
   declare_int(prm, "count", 8, 1, 10000, "Number of shapes in the library.");
   declare_int(prm, "spheres_per_clump", 10, 1, 1000, "Member spheres per clump.");
   declare_real(prm, "spread", 0.8, 0, 100,
@@ -68,6 +74,8 @@ GrainSample read_grain_sample(ParameterHandler& prm, std::uint64_t seed) {
   const int per_clump = int(prm.get_integer("spheres_per_clump"));
   const double spread = prm.get_double("spread");
   const int columns = int(prm.get_integer("quadrature_columns"));
+  const bool from_directory = prm.get("library") == "directory";
+  const std::string shape_directory = prm.get("directory");
   prm.leave_subsection();
 
   const dem::GrainCatalogue catalogue = dem::read_grain_catalogue(dir);
@@ -81,6 +89,20 @@ GrainSample read_grain_sample(ParameterHandler& prm, std::uint64_t seed) {
   }
   options.seed = seed;
   options.shapes.n_shapes = std::uint32_t(n_shapes);
+  // Per-fraction shape libraries: fraction f's shapes are library[offset[f] ...].
+  std::map<std::string, std::size_t> offset;
+  if (from_directory) {
+    for (const auto& c : recipe.components) {
+      const auto lib = dem::read_clump_library(std::filesystem::path(shape_directory) / c.fraction);
+      if (lib.shapes.empty())
+        throw dem::InputError(dem::cat("Shapes/directory: no shapes for fraction ", c.fraction, " in ", shape_directory));
+      offset[c.fraction] = g.library.size();
+      dem::ShapeSelection sel;
+      sel.n_shapes = std::uint32_t(lib.shapes.size());
+      options.shapes_per_fraction[c.fraction] = sel;
+      for (const auto& t : lib.templates()) g.library.push_back(t);
+    }
+  }
   g.population = dem::generate_population(recipe, catalogue, options);
   if (g.population.bodies.empty())
     throw dem::InputError(dem::cat("Sample: ", options.sample_mass * 1e3,
@@ -105,14 +127,21 @@ GrainSample read_grain_sample(ParameterHandler& prm, std::uint64_t seed) {
   }
   g.materials.finalize();
 
-  // The shape library: unit-size random clumps (member radius 1 mm), scaled per grain.
-  for (int k = 0; k < n_shapes; ++k)
-    g.library.push_back(dem::random_clump(per_clump, 1e-3, spread * 1e-3, seed * 7919 + std::uint64_t(k), columns));
-  g.shape_source = dem::cat("random_clumps: ", n_shapes, " shapes of ", per_clump,
-                            " spheres, spread ", spread, " member radii");
+  if (from_directory) {
+    g.shape_source = dem::cat("directory ", shape_directory, ": ", g.library.size(), " shapes");
+  } else {
+    // The shape library: unit-size random clumps (member radius 1 mm), scaled per grain.
+    for (int k = 0; k < n_shapes; ++k)
+      g.library.push_back(dem::random_clump(per_clump, 1e-3, spread * 1e-3, seed * 7919 + std::uint64_t(k), columns));
+    g.shape_source = dem::cat("random_clumps: ", n_shapes, " shapes of ", per_clump,
+                              " spheres, spread ", spread, " member radii");
+  }
   for (const auto& b : g.population.bodies) {
-    g.grains.push_back({b.shape_index % std::uint32_t(n_shapes), b.diameter, std::uint16_t(b.fraction),
-                        int(b.fraction)});
+    const std::string& fname = g.population.fractions[b.fraction].name;
+    const std::uint32_t shape =
+        from_directory ? std::uint32_t(offset.at(fname) + b.shape_index)
+                       : b.shape_index % std::uint32_t(n_shapes);
+    g.grains.push_back({shape, b.diameter, std::uint16_t(b.fraction), int(b.fraction)});
     g.solid_volume += b.volume();
     g.mass += b.mass;
   }

@@ -43,8 +43,12 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "feed_time_s", 0.5, 0, 1e4,
                "Time over which the layers of grains are released (the 70-100 s of the "
                "laboratory feed are not simulated; see docs/validation/packing.md).");
+  declare_real(prm, "release_height_mm", 40, 0, 1e4,
+               "A layer is released with its lowest point at this height above the floor, once "
+               "no sphere is above it (the previous layer has dropped out of the slot) [mm].");
   declare_real(prm, "drop_gap_mm", 5, 0, 1e4,
-               "Gap between the highest sphere and the bottom of a newly released layer [mm].");
+               "If the slot stays occupied for 0.2 s (a bed higher than the release height), the "
+               "layer goes this gap above the highest sphere instead [mm].");
   declare_real(prm, "settle_time_s", 0.3, 0, 1e4, "Settling after the last layer, before vibration [s].");
   prm.leave_subsection();
   prm.enter_subsection("Vibration");
@@ -91,6 +95,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.enter_subsection("Feed");
   const double feed_time = prm.get_double("feed_time_s");
   const double drop_gap = 1e-3 * prm.get_double("drop_gap_mm");
+  const double release = 1e-3 * prm.get_double("release_height_mm");
   const double settle_1 = prm.get_double("settle_time_s");
   prm.leave_subsection();
   prm.enter_subsection("Vibration");
@@ -131,7 +136,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   }
   dem::ParticleSystem system(sample.materials, density_scale);
   std::vector<dem::Wall> walls = dem::make_cylinder(diameter, height, sample.wall_material);
-  feeder.insert_layer(system, drop_gap);
+  feeder.insert_layer(system, std::max(release, drop_gap));
   if (dem::highest_sphere_top(system) > height)
     throw dem::InputError(dem::cat("Cylinder/height_mm = ", height * 1e3,
                                    " mm is below the first layer of grains; raise it"));
@@ -161,7 +166,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   phases.push_back({"settle", t_end += settle_1});
   phases.push_back({"vibrate", t_end += vibration_time});
   phases.push_back({"settle_after", t_end += settle_2});
-  const double t_total = t_end;
+  double t_total = t_end;
 
   dem::io::CsvTable history({"time_s", "phase", "grains", "kinetic_energy_J", "bed_height_mm",
                              "vbd_g_cm3", "max_height_mm", "floor_displacement_mm"});
@@ -192,7 +197,13 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   record();
   try {
     while (sim.time() < t_total - 0.5 * dt) {
-      if (phase < phases.size() - 1 && sim.time() >= phases[phase].end_time - 0.5 * dt) {
+      if (phase < phases.size() - 1 && sim.time() >= phases[phase].end_time - 0.5 * dt &&
+          (phase > 0 || feeder.done())) {
+        if (phase == 0) {  // the feed took longer than planned: shift the later phases
+          const double delay = sim.time() - phases[0].end_time;
+          for (auto& p : phases) p.end_time += delay;
+          t_total += delay;
+        }
         ++phase;
         if (phases[phase].name == "vibrate" && vibration_time > 0) {
           for (auto& w : sim.walls()) {
@@ -210,8 +221,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       }
       if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt) {
         const double top = dem::highest_sphere_top(system);
-        feeder.insert_layer(system, std::max(top + drop_gap, drop_gap));
-        next_layer += layer_interval;
+        const bool slot_free = top < release;
+        if (slot_free || sim.time() >= next_layer + 0.2) {
+          feeder.insert_layer(system, slot_free ? release : top + drop_gap);
+          next_layer = sim.time() + layer_interval;
+        }
         if (dem::highest_sphere_top(system) > height)
           throw dem::SimulationError(dem::cat("the feed reached the top of the cylinder (",
                                               height * 1e3, " mm): raise Cylinder/height_mm or "

@@ -1,0 +1,184 @@
+// @sect3{anode tilt: tilting plate, slip angle of grains on a plate (particle-wall friction)}
+//
+// One layer of grains is dropped onto a horizontal square plate and settles; the plate then
+// turns about the y axis through its centre at a constant slow rate. A grain has slipped when
+// its centre has moved more than slip_distance relative to the plate (in the plate's frame);
+// the slip angle of the sample is the plate angle at which half of the grains have slipped
+// (thesis 5.6.1: coke on the plate slips where tan(angle) = 0.45). Calibration: vary
+// Wall material/friction until the slip angle matches the measured one.
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+#include "common/command.h"
+#include "common/grain_sample.h"
+#include "common/parameters.h"
+#include "common/scene_parameters.h"
+#include "dem/core/error.h"
+#include "dem/io/csv_writer.h"
+#include "dem/io/particle_output.h"
+#include "dem/io/progress.h"
+#include "dem/io/run_directory.h"
+#include "dem/scenes/grain_feed.h"
+
+namespace anode {
+
+namespace {
+
+using dealii::ParameterHandler;
+
+void declare(ParameterHandler& prm) {
+  declare_output(prm, "runs/tilt", 0);
+  declare_grain_sample(prm, 0.4, "S5", "-4+8");
+  prm.enter_subsection("Plate");
+  declare_real(prm, "side_mm", 60, 1, 1e4, "Side of the square plate [mm].");
+  declare_real(prm, "settle_time_s", 0.25, 0, 1e3, "Settling on the flat plate [s].");
+  declare_real(prm, "tilt_rate_deg_s", 20, 1e-3, 1e4, "Tilting rate [deg/s].");
+  declare_real(prm, "max_angle_deg", 60, 1, 89, "The run stops at this angle [deg].");
+  declare_real(prm, "slip_distance_mm", 1, 1e-4, 1e3,
+               "Displacement relative to the plate that counts as slip [mm].");
+  prm.leave_subsection();
+  declare_contact(prm);
+  declare_time(prm, 0, 0);
+  prm.enter_subsection("Random");
+  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
+  prm.leave_subsection();
+}
+
+int run(ParameterHandler& prm, const CommandContext& context) {
+  const OutputSettings out = read_output(prm, context);
+  prm.enter_subsection("Random");
+  const std::uint64_t seed = std::uint64_t(prm.get_integer("seed"));
+  prm.leave_subsection();
+  GrainSample sample = read_grain_sample(prm, seed);
+  prm.enter_subsection("Plate");
+  const double side = 1e-3 * prm.get_double("side_mm");
+  const double settle = prm.get_double("settle_time_s");
+  const double rate = prm.get_double("tilt_rate_deg_s") * dem::pi / 180;
+  const double max_angle = prm.get_double("max_angle_deg") * dem::pi / 180;
+  const double slip_distance = 1e-3 * prm.get_double("slip_distance_mm");
+  prm.leave_subsection();
+  double unused = 0;
+  dem::SimulationSettings settings = read_time(prm, &unused);
+  settings.contact = read_contact(prm);
+  prm.enter_subsection("Time");
+  const double density_scale = prm.get_double("density_scale");
+  prm.leave_subsection();
+
+  dem::FeedArea area;
+  area.shape = dem::FeedArea::Shape::rectangle;
+  area.half_x = area.half_y = 0.4 * side;
+  dem::GrainFeeder feeder(sample.library, sample.grains, area, seed);
+  if (feeder.layers_needed() > 1)
+    throw dem::InputError(dem::cat("Sample: ", feeder.size(), " grains do not fit one layer on the plate (",
+                                   feeder.sites_per_layer(), " sites); use a smaller sample_mass_g or a larger Plate/side_mm"));
+  dem::ParticleSystem system(sample.materials, density_scale);
+  feeder.insert_layer(system, 0.2e-3);
+  std::vector<dem::Wall> walls;
+  walls.emplace_back("plate",
+                     dem::RectangleGeometry{dem::Vec3::Zero(), dem::Vec3::UnitZ(), dem::Vec3::UnitX(),
+                                            0.5 * side, 0.5 * side},
+                     sample.wall_material);
+  dem::Simulation sim(system, std::move(walls), settings);
+  sim.setup();
+  const double dt = sim.settings().time_step;
+
+  dem::io::RunDirectory dir(out.directory, "tilt");
+  dir.set_inputs(parameters_as_json(prm), context.parameter_file);
+  dir.set_seed(seed);
+  dir.record("sample", sample.record());
+  dir.record("time_step_s", dt);
+  dir.record("particle_wall_friction", sample.materials.pair(0, sample.wall_material).friction);
+
+  dir.start_phase("simulate");
+  const double t_tilt_end = settle + max_angle / rate;
+  dem::io::Progress progress("tilt", t_tilt_end, context.quiet);
+  const std::size_t n = system.n_clumps();
+  std::vector<dem::Vec3> reference(n);
+  std::vector<double> slip_angle(n, -1);
+  dem::io::CsvTable history({"tilt_time_s", "plate_angle_deg", "slipped_fraction", "mean_relative_displacement_mm",
+                             "kinetic_energy_J"});
+  const std::uint64_t record_every = std::max<std::uint64_t>(1, std::llround(0.005 / dt));
+  double angle = 0;
+  double half_angle = -1;
+  // Position of a grain in the plate frame (rotation by -angle about y through the origin).
+  auto in_plate_frame = [&](const dem::Vec3& x) {
+    return dem::Vec3(Eigen::AngleAxisd(-angle, dem::Vec3::UnitY()) * x);
+  };
+  // Settle on the flat plate, then restart the clock at 0: the wall's rotation angle is
+  // rotation_rate x time, so the tilt starts from the flat plate.
+  while (sim.time() < settle - 0.5 * dt) {
+    sim.step();
+    progress.update(sim.time());
+  }
+  const double settled_kinetic_energy = system.kinetic_energy();
+  sim.set_clock(0, sim.step_count());
+  {
+    dem::WallMotion m;
+    m.rotation_axis = dem::Vec3::UnitY();
+    m.rotation_centre = dem::Vec3::Zero();
+    m.rotation_rate = rate;
+    sim.walls()[0].motion() = m;
+    for (std::size_t k = 0; k < n; ++k) reference[k] = system.clumps.position[k];
+  }
+  while (angle < max_angle) {
+    sim.step();
+    angle = sim.walls()[0].angle();
+    std::size_t slipped = 0;
+    double mean = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double d = (in_plate_frame(system.clumps.position[k]) - reference[k]).norm();
+      mean += d / double(n);
+      if (slip_angle[k] < 0 && d > slip_distance) slip_angle[k] = angle;
+      slipped += slip_angle[k] >= 0;
+    }
+    if (half_angle < 0 && 2 * slipped >= n) half_angle = angle;
+    if (sim.step_count() % record_every == 0)
+      history.add_row({sim.time(), angle * 180 / dem::pi, double(slipped) / double(n), mean * 1e3,
+                       system.kinetic_energy()});
+    progress.update(settle + sim.time());
+    if (slipped == n) break;  // every grain has slipped
+  }
+  progress.finish();
+  std::vector<double> slipped_angles;
+  for (const double a : slip_angle)
+    if (a >= 0) slipped_angles.push_back(a * 180 / dem::pi);
+  std::sort(slipped_angles.begin(), slipped_angles.end());
+  dir.start_phase("output");
+  dem::io::CsvTable grains({"grain", "slip_angle_deg"});
+  for (std::size_t k = 0; k < n; ++k) grains.add_row({double(k), slip_angle[k] >= 0 ? slip_angle[k] * 180 / dem::pi : -1});
+  grains.write(dir.file("grains.csv"), {"plate angle at which each grain had moved slip_distance on the plate; -1 = never"});
+  history.write(dir.file("history.csv"), {"anode tilt: plate angle and slipped fraction"});
+  const double slip_deg = half_angle >= 0 ? half_angle * 180 / dem::pi : -1;
+  dem::io::CsvTable summary({"grains", "particle_wall_friction", "slip_angle_deg", "tan_slip_angle",
+                             "first_slip_deg", "last_slip_deg"});
+  summary.add_row({double(n), sample.materials.pair(0, sample.wall_material).friction, slip_deg,
+                   slip_deg >= 0 ? std::tan(half_angle) : -1,
+                   slipped_angles.empty() ? -1 : slipped_angles.front(),
+                   slipped_angles.empty() ? -1 : slipped_angles.back()});
+  summary.write(dir.file("summary.csv"), {"slip angle = plate angle at which half of the grains slipped"});
+  dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
+  for (const char* f : {"summary.csv", "grains.csv", "history.csv", "spheres.vtu"}) dir.add_output(f);
+  dir.record("slip_angle_deg", slip_deg);
+  dir.record("settled_kinetic_energy_J", settled_kinetic_energy);
+  dir.finish();
+  std::cout << std::setprecision(4) << "anode tilt: " << n << " grains, particle-wall friction "
+            << sample.materials.pair(0, sample.wall_material).friction << ": slip angle "
+            << slip_deg << " deg (tan = " << (slip_deg >= 0 ? std::tan(half_angle) : -1)
+            << "), " << slipped_angles.size() << " of " << n << " grains slipped by "
+            << std::min(max_angle, angle) * 180 / dem::pi << " deg\n  output: " << dir.path().string() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+Command tilt_command() {
+  return {"tilt", "tilting plate: slip angle of grains on a plate (particle-wall friction, DEM)",
+          "Drops one layer of grains on a square plate, lets them settle, tilts the plate at a "
+          "constant rate and reports the angle at which half of the grains have moved "
+          "slip_distance relative to the plate (summary.csv, grains.csv, history.csv, run.json).",
+          declare, run};
+}
+
+}  // namespace anode
