@@ -5,6 +5,8 @@ add_library(anode_app_common STATIC
   common/grain_sample.cc
 )
 target_include_directories(anode_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Default reference tables: the copy of the thesis data shipped in data/reference.
+target_compile_definitions(anode_app_common PUBLIC ANODE_REFERENCE_DIR="${CMAKE_SOURCE_DIR}/data/reference")
 target_link_libraries(anode_app_common dem)  # plain signature (deal_ii_setup_target)
 deal_ii_setup_target(anode_app_common)
 

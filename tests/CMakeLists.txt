@@ -36,9 +36,9 @@ anode_test_executable(dem_tests
     dem/test_burgers_contact.cc
   LIBRARIES dem models)  # models: closed-form Burger's responses (test side only; dem has no Ceres)
 target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
-# The thesis reference tables (recipes, size fractions) live beside the checkout.
-set(ANODE_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/../shared/reference" CACHE PATH
-    "Directory of the reference CSV tables (shared/reference)")
+# The thesis reference tables (recipes, size fractions): the copy shipped in data/reference.
+set(ANODE_REFERENCE_DIR "${CMAKE_SOURCE_DIR}/data/reference" CACHE PATH
+    "Directory of the reference CSV tables (the copy shipped in data/reference)")
 target_compile_definitions(dem_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
 
 find_package(VTK COMPONENTS IOXML CommonCore CommonDataModel QUIET)

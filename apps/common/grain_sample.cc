@@ -15,8 +15,8 @@ using dealii::ParameterHandler;
 void declare_grain_sample(ParameterHandler& prm, double sample_mass_g,
                           const std::string& default_recipe, const std::string& default_fraction) {
   prm.enter_subsection("Sample");
-  declare_text(prm, "reference_directory", "../shared/reference",
-               "Directory with recipes.csv, size_fractions.csv and psd_within_fraction_ch5.csv.");
+  declare_text(prm, "reference_directory", ANODE_REFERENCE_DIR,
+               "Directory with recipes.csv, size_fractions.csv and psd_within_fraction_ch5.csv (default: the copy shipped in data/reference).");
   declare_text(prm, "recipe", default_recipe, "Recipe name in recipes.csv (used if fraction is empty).");
   declare_text(prm, "fraction", default_fraction,
                "A sieve fraction (e.g. -4+6, -6+14, -4+8) for a mono-fraction sample; overrides recipe.");
