@@ -14,7 +14,7 @@ packages=(
   libcgal-dev libassimp-dev  # dem_geometry: grain meshes (Assimp I/O), clump fitting (CGAL)
   openmpi-bin libopenmpi-dev
   python3                 # plotting helpers fall back to gnuplot-free PNG writer
-  python3-matplotlib      # PNG plots of `anode study` (scripts/plot_study.py)
+  python3-matplotlib      # PNG plots of `anode study` (scripts/plot_study.py) and `anode loop`
 )
 
 missing=()
