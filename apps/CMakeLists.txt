@@ -20,6 +20,7 @@ add_executable(anode
   repose/repose.cc
   fit_burgers/fit_burgers.cc
   loop/loop.cc
+  study/study.cc
   shapes/shapes.cc
   ${ANODE_SANITIZER_SOURCES}
 )

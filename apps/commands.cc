@@ -11,6 +11,7 @@ Command repose_command();
 Command fit_burgers_command();
 Command loop_command();
 Command loop_synth_command();
+Command study_command();
 Command shapes_generate_command();
 Command shapes_convert_command();
 
@@ -24,6 +25,7 @@ const std::vector<Command>& commands() {
       fit_burgers_command(),
       loop_command(),
       loop_synth_command(),
+      study_command(),
       shapes_generate_command(),
       shapes_convert_command(),
   };

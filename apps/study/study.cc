@@ -1,0 +1,620 @@
+// @sect3{anode study: the coupled compaction - conduction study of a coke bed}
+//
+// recipe -> grains (dem/particles/recipe.h through the shared lab-sample sections) -> fed into
+// the resistivity cell (alumina tube, 25.4 mm) -> settled -> vibrated -> compressed by a servo
+// plunger through a list of stress levels up to 3 MPa, recording the stress - density curve ->
+// at each level: the contact network (Hertz radii from the contact forces, Holm constrictions
+// plus the FE-derived grain bulk path) and the FE conductivity of the voxelised packing (phase
+// image on the square prism inscribed in the tube) -> four-probe resistivity vs stress and
+// density by both methods -> summary.csv, history.csv, PNG plots (scripts/plot_study.py),
+// VTK of grains, contacts (with currents), fields and the FE solution; run.json.
+//
+// Stress scaling: with the thesis' soft contacts (k_n = 1e4 N/m) a 3 MPa load would overlap the
+// grains by more than their size. The DEM therefore runs at the physical stress divided by
+// Compression/stress_scale = s; for linear springs the state at sigma / s with stiffness k_n is
+// the state at sigma with stiffness s k_n (same overlaps, forces times s), so the network takes
+// the DEM forces times s (coupling::GrainConduction::force_scale). See docs/conduction.md §7.
+//
+// All parameters are checked, and the whole computation (DEM, networks, FE) is done, before the
+// output directory is created: a bed without a percolating path writes nothing.
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "common/command.h"
+#include "common/grain_sample.h"
+#include "common/parameters.h"
+#include "common/scene_parameters.h"
+#include "coupling/contact_network.h"
+#include "coupling/fe_transfer.h"
+#include "coupling/fields.h"
+#include "dem/core/error.h"
+#include "dem/io/checkpoint.h"
+#include "dem/io/csv_writer.h"
+#include "dem/io/particle_output.h"
+#include "dem/io/progress.h"
+#include "dem/io/run_directory.h"
+#include "dem/io/vtk_writer.h"
+#include "dem/scenes/container.h"
+#include "dem/scenes/grain_feed.h"
+#include "fem/conduction/conduction_solver.h"
+
+namespace anode {
+
+namespace {
+
+using dealii::ParameterHandler;
+
+std::vector<double> parse_levels(const std::string& text, const std::string& entry) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    while (end && *end == ' ') ++end;
+    if (item.find_first_not_of(' ') == std::string::npos || !end || *end != '\0' || !(v > 0) ||
+        (!out.empty() && !(v > out.back())))
+      throw dem::InputError(entry + ": '" + item +
+                            "' must be a positive number, the list increasing (e.g. 0.5, 1, 3)");
+    out.push_back(v);
+  }
+  if (out.empty()) throw dem::InputError(entry + ": give at least one stress level");
+  return out;
+}
+
+void declare(ParameterHandler& prm) {
+  declare_output(prm, "runs/study", 0);
+  declare_grain_sample(prm, 4, "S5", "");
+  prm.enter_subsection("Cell");
+  declare_real(prm, "diameter_mm", 25.4, 1, 1e4,
+               "Inner diameter of the alumina tube (thesis 4.3.5 prints 2.54 mm; 25.4 mm = 1 in).");
+  declare_real(prm, "height_mm", 90, 1, 1e5, "Height of the tube wall; the plunger starts here [mm].");
+  prm.leave_subsection();
+  prm.enter_subsection("Feed");
+  declare_real(prm, "feed_time_s", 0.6, 0, 1e4, "Time over which the layers are released [s].");
+  declare_real(prm, "drop_gap_mm", 3, 0, 1e4, "Gap between the bed top and a new layer [mm].");
+  declare_real(prm, "settle_time_s", 0.2, 0, 1e4, "Settling before the vibration [s].");
+  prm.leave_subsection();
+  prm.enter_subsection("Vibration");
+  declare_real(prm, "frequency_Hz", 60, 0, 1e4, "Vertical vibration frequency [Hz].");
+  declare_real(prm, "amplitude_mm", 0.2, 0, 100, "Vibration amplitude [mm].");
+  declare_real(prm, "duration_s", 0.25, 0, 1e4, "Vibration time, whole cycles [s].");
+  declare_real(prm, "settle_time_s", 0.1, 0, 1e4, "Settling after the vibration [s].");
+  prm.leave_subsection();
+  prm.enter_subsection("Compression");
+  declare_text(prm, "stress_levels_MPa", "0.5, 1, 2, 3",
+               "Increasing axial stresses at which the bed is held and its conductivity computed [MPa].");
+  declare_real(prm, "stress_scale", 300, 1, 1e9,
+               "s: the DEM runs at stress / s and the network takes forces x s (linear springs).");
+  declare_real(prm, "approach_time_s", 0.4, 1e-3, 1e4, "Time for the plunger to reach the bed [s].");
+  declare_real(prm, "ramp_time_s", 0.05, 1e-4, 1e4, "Ramp from one stress level to the next [s].");
+  declare_real(prm, "hold_time_s", 0.05, 1e-4, 1e4, "Hold at each level before the analysis [s].");
+  declare_real(prm, "servo_time_constant_s", 0.01, 1e-5, 1e3,
+               "Response time of the servo: gain = A / (K_bed tau), K_bed estimated from k_n.");
+  prm.leave_subsection();
+  prm.enter_subsection("Conduction");
+  declare_real(prm, "coke_resistivity_uohm_m", 50, 1e-6, 1e12,
+               "Intrinsic resistivity of the coke grains [micro-ohm m] (prior; docs/validation/resistivity.md).");
+  declare_real(prm, "coke_youngs_modulus_GPa", 10, 1e-6, 1e4, "Real Young's modulus of coke [GPa] (Hertz radius).");
+  declare_real(prm, "coke_poisson_ratio", 0.2, 0, 0.5, "Poisson's ratio of coke.");
+  declare_real(prm, "plunger_resistivity_uohm_m", 0.0265, 1e-9, 1e12, "Aluminium plungers [micro-ohm m].");
+  declare_real(prm, "plunger_youngs_modulus_GPa", 70, 1e-6, 1e4, "Aluminium [GPa].");
+  declare_choice(prm, "contact_radius_model", "hertz", "hertz|overlap",
+                 "Contact radius from the force (Hertz, real constants) or the DEM overlap sqrt(R* delta).");
+  declare_real(prm, "bulk_coefficient", 0.3, 0, 100,
+               "beta of the grain bulk path (beta rho / (2 R) per grain and contact; docs/conduction.md 6.4).");
+  declare_real(prm, "probe_z1_fraction", 0.25, 0, 1, "Lower voltage probe, fraction of the bed height.");
+  declare_real(prm, "probe_z2_fraction", 0.75, 0, 1, "Upper voltage probe, fraction of the bed height.");
+  declare_bool(prm, "finite_elements", true, "Also solve the FE model on the voxelised packing.");
+  declare_real(prm, "voxel_mm", 0.6, 1e-4, 1e3,
+               "Voxel (= FE cell) size of the phase image; must not exceed the smallest grain diameter [mm].");
+  declare_int(prm, "subsampling_depth", 3, 0, 8, "Octree levels of the sphere-in-voxel volume fractions.");
+  declare_real(prm, "pore_conductivity_ratio", 1e-6, 1e-12, 1e-1, "sigma_pore / sigma_coke (air; > 0 for the solver).");
+  declare_choice(prm, "voxel_mixing", "arithmetic", "arithmetic|harmonic|threshold",
+                 "Conductivity of a partly filled voxel from its solid fraction.");
+  declare_real(prm, "kernel_width_mm", 1.5, 1e-4, 1e3, "Gaussian width w of the coarse-grained fields [mm].");
+  prm.leave_subsection();
+  prm.enter_subsection("Analysis");
+  declare_real(prm, "history_interval_s", 0.005, 1e-6, 1e3, "Interval of history.csv rows [s].");
+  declare_bool(prm, "plots", true, "Make the PNG plots with scripts/plot_study.py (python3-matplotlib).");
+  prm.leave_subsection();
+  declare_contact(prm);
+  declare_time(prm, 0, 0);
+  prm.enter_subsection("Random");
+  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
+  prm.leave_subsection();
+}
+
+struct LevelResult {
+  double stress = 0;          ///< physical axial stress on the plunger [Pa]
+  double bed_height = 0;      ///< plunger - floor [m]
+  double bulk_density = 0;    ///< [kg/m^3]
+  double solid_fraction = 0;  ///< solid volume / (A H)
+  std::size_t contacts = 0;   ///< conducting grain-grain contacts
+  double coordination = 0;    ///< 2 grain contacts / grains
+  double contact_density = 0; ///< grain contacts per bed volume [1/m^3]
+  double mean_radius = 0;     ///< mean grain-grain contact radius [m]
+  double rho_network = 0;     ///< four-probe, network [Ohm m]
+  double rho_network_2p = 0;  ///< two-probe (plunger to plunger), network [Ohm m]
+  double rho_fe = 0;          ///< four-probe, FE on the voxel image [Ohm m]
+  double fe_dofs = 0;
+  double fe_solid_fraction = 0;  ///< mean phase-image fraction of the FE box
+};
+
+int run(ParameterHandler& prm, const CommandContext& context) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const MPI_Comm communicator = MPI_COMM_WORLD;
+  const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+  // --- Read and validate everything before anything is written.
+  const OutputSettings out = read_output(prm, context);
+  if (!out.restart_from.empty())
+    throw dem::InputError("Output/restart_from: the study does not restart (it feeds grains)");
+  prm.enter_subsection("Random");
+  const std::uint64_t seed = std::uint64_t(prm.get_integer("seed"));
+  prm.leave_subsection();
+  GrainSample sample = read_grain_sample(prm, seed);
+  prm.enter_subsection("Cell");
+  const double diameter = 1e-3 * prm.get_double("diameter_mm");
+  const double height = 1e-3 * prm.get_double("height_mm");
+  prm.leave_subsection();
+  prm.enter_subsection("Feed");
+  const double feed_time = prm.get_double("feed_time_s");
+  const double drop_gap = 1e-3 * prm.get_double("drop_gap_mm");
+  const double settle_1 = prm.get_double("settle_time_s");
+  prm.leave_subsection();
+  prm.enter_subsection("Vibration");
+  const double frequency = prm.get_double("frequency_Hz");
+  const double amplitude = 1e-3 * prm.get_double("amplitude_mm");
+  const double cycles = std::round(prm.get_double("duration_s") * frequency);
+  const double vibration_time = frequency > 0 ? cycles / frequency : 0;
+  const double settle_2 = prm.get_double("settle_time_s");
+  prm.leave_subsection();
+  prm.enter_subsection("Compression");
+  const std::vector<double> levels_mpa = parse_levels(prm.get("stress_levels_MPa"), "Compression/stress_levels_MPa");
+  const double stress_scale = prm.get_double("stress_scale");
+  const double approach_time = prm.get_double("approach_time_s");
+  const double ramp_time = prm.get_double("ramp_time_s");
+  const double hold_time = prm.get_double("hold_time_s");
+  const double servo_tau = prm.get_double("servo_time_constant_s");
+  prm.leave_subsection();
+  coupling::GrainConduction conduction;
+  prm.enter_subsection("Conduction");
+  conduction.resistivity = 1e-6 * prm.get_double("coke_resistivity_uohm_m");
+  conduction.youngs_modulus = 1e9 * prm.get_double("coke_youngs_modulus_GPa");
+  conduction.poisson_ratio = prm.get_double("coke_poisson_ratio");
+  conduction.electrode_resistivity = 1e-6 * prm.get_double("plunger_resistivity_uohm_m");
+  conduction.electrode_youngs_modulus = 1e9 * prm.get_double("plunger_youngs_modulus_GPa");
+  conduction.radius_model = prm.get("contact_radius_model") == "hertz"
+                                ? coupling::ContactRadiusModel::hertz_from_force
+                                : coupling::ContactRadiusModel::geometric_overlap;
+  conduction.bulk_coefficient = prm.get_double("bulk_coefficient");
+  conduction.force_scale = conduction.radius_model == coupling::ContactRadiusModel::hertz_from_force ? stress_scale : 1.0;
+  const double z1_fraction = prm.get_double("probe_z1_fraction");
+  const double z2_fraction = prm.get_double("probe_z2_fraction");
+  const bool use_fe = prm.get_bool("finite_elements");
+  const double voxel = 1e-3 * prm.get_double("voxel_mm");
+  const int depth = int(prm.get_integer("subsampling_depth"));
+  const double pore_ratio = prm.get_double("pore_conductivity_ratio");
+  const std::string mixing_name = prm.get("voxel_mixing");
+  const double kernel_width = 1e-3 * prm.get_double("kernel_width_mm");
+  prm.leave_subsection();
+  prm.enter_subsection("Analysis");
+  const double history_interval = prm.get_double("history_interval_s");
+  const bool plots = prm.get_bool("plots");
+  prm.leave_subsection();
+  if (!(z1_fraction < z2_fraction))
+    throw dem::InputError(dem::cat("Conduction/probe_z1_fraction = ", z1_fraction,
+                                   " must be below probe_z2_fraction = ", z2_fraction));
+  double d_min = 1e300;
+  for (const auto& g : sample.grains) d_min = std::min(d_min, double(g.diameter));
+  if (use_fe && voxel > d_min)
+    throw dem::InputError(dem::cat("Conduction/voxel_mm = ", voxel * 1e3,
+                                   " mm is larger than the smallest grain (", d_min * 1e3,
+                                   " mm volume-equivalent diameter): the phase image cannot "
+                                   "resolve it; use voxel_mm <= ", d_min * 1e3));
+  const coupling::VoxelMixing mixing = mixing_name == "arithmetic" ? coupling::VoxelMixing::arithmetic
+                                       : mixing_name == "harmonic" ? coupling::VoxelMixing::harmonic
+                                                                   : coupling::VoxelMixing::threshold;
+  double unused_duration = 0;
+  dem::SimulationSettings settings = read_time(prm, &unused_duration);
+  settings.contact = read_contact(prm);
+  prm.enter_subsection("Time");
+  const double density_scale = prm.get_double("density_scale");
+  prm.leave_subsection();
+
+  // --- Scene: tube (floor + side), plunger at the top (fixed until the compression), feeder.
+  dem::FeedArea area;
+  area.radius = 0.5 * diameter;
+  dem::GrainFeeder feeder(sample.library, sample.grains, area, seed);
+  {
+    dem::ParticleSystem all(sample.materials, density_scale);
+    dem::GrainFeeder probe(sample.library, sample.grains, area, seed);
+    double r_min = 1e300;
+    for (std::size_t k = 0; !probe.done(); ++k) probe.insert_layer(all, 10.0 * double(k));
+    for (const double r : all.spheres.radius) r_min = std::min(r_min, r);
+    dem::Simulation probe_sim(all, {}, settings);
+    if (settings.time_step == 0) settings.time_step = settings.auto_time_step_fraction * probe_sim.critical_time_step();
+    if (settings.skin <= 0) settings.skin = 0.5 * r_min;
+  }
+  dem::ParticleSystem system(sample.materials, density_scale);
+  std::vector<dem::Wall> walls = dem::make_cylinder(diameter, height, sample.wall_material);
+  walls.emplace_back("plunger", dem::PlaneGeometry{dem::Vec3(0, 0, height), -dem::Vec3::UnitZ()},
+                     sample.wall_material);
+  feeder.insert_layer(system, drop_gap);
+  if (dem::highest_sphere_top(system) > height)
+    throw dem::InputError(dem::cat("Cell/height_mm = ", height * 1e3, " mm is below the first layer of grains"));
+  dem::Simulation sim(system, std::move(walls), settings);
+  sim.setup();
+  const double dt = sim.settings().time_step;
+  const std::size_t floor = dem::find_wall(sim.walls(), "floor");
+  const std::size_t plunger = dem::find_wall(sim.walls(), "plunger");
+  const double cell_area = dem::pi * diameter * diameter / 4;
+  const std::size_t n_layers = feeder.layers_needed();
+  const double layer_interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
+
+  // --- Feed, settle, vibrate (floor and tube), settle.
+  dem::io::Progress progress("study", 1.0, context.quiet || !root);
+  dem::io::CsvTable history({"time_s", "phase", "plunger_stress_MPa", "bed_height_mm",
+                             "bulk_density_g_cm3", "kinetic_energy_J"});
+  const std::uint64_t history_every = std::max<std::uint64_t>(1, std::llround(history_interval / dt));
+  int phase_id = 0;
+  auto plunger_height = [&] { return height + sim.walls()[plunger].displacement().z(); };
+  auto record = [&] {
+    const double h = plunger_height();
+    history.add_row({sim.time(), double(phase_id),
+                     stress_scale * sim.walls()[plunger].normal_stress() * 1e-6, h * 1e3,
+                     1e-3 * sample.mass / (cell_area * h), system.kinetic_energy()});
+  };
+  const double t_fill = layer_interval * double(n_layers > 0 ? n_layers - 1 : 0) + settle_1;
+  double next_layer = layer_interval;
+  const double t_prepared = t_fill + vibration_time + settle_2;
+  const double t_total_estimate = t_prepared + approach_time + double(levels_mpa.size()) * (ramp_time + hold_time);
+  auto advance_to = [&](double t_end, const char* name) {
+    while (sim.time() < t_end - 0.5 * dt) {
+      if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt) {
+        feeder.insert_layer(system, std::max(dem::highest_sphere_top(system) + drop_gap, drop_gap));
+        next_layer += layer_interval;
+        if (dem::highest_sphere_top(system) > height)
+          throw dem::InputError(dem::cat("the feed reached the top of the tube (", height * 1e3,
+                                         " mm): raise Cell/height_mm or lengthen Feed/feed_time_s"));
+      }
+      sim.step();
+      if (sim.step_count() % history_every == 0) record();
+      progress.update(sim.time() / t_total_estimate, name);
+    }
+  };
+  record();
+  advance_to(t_fill, "feed");
+  if (!feeder.done()) throw dem::InputError("Feed/feed_time_s: not all grains were fed");
+  if (vibration_time > 0) {
+    phase_id = 1;
+    for (const std::size_t w : {floor, dem::find_wall(sim.walls(), "side")}) {
+      dem::WallMotion m;
+      m.kind = dem::WallMotion::Kind::sinusoidal;
+      m.amplitude = amplitude;
+      m.frequency = frequency;
+      m.phase = -2 * dem::pi * frequency * sim.time();
+      sim.walls()[w].motion() = m;
+    }
+    advance_to(t_fill + vibration_time, "vibrate");
+    for (auto& w : sim.walls()) w.motion() = dem::WallMotion{};
+  }
+  phase_id = 2;
+  advance_to(t_prepared, "settle");
+  const double prepared_top = dem::highest_sphere_top(system);
+
+  // --- Servo compression. The bed stiffness K ~ (contacts across the section) k_n / (layers):
+  // K ~ k_n (D / d)^2 / (H / d) with the mean grain d; gain = A / (K tau).
+  double d_mean = 0;
+  for (const auto& g : sample.grains) d_mean += g.diameter / double(sample.grains.size());
+  const double k_n = sample.materials.pair(0, 0).normal_stiffness;
+  const double k_bed = k_n * std::pow(diameter / d_mean, 2) / std::max(1.0, prepared_top / d_mean);
+  dem::WallMotion servo;
+  servo.kind = dem::WallMotion::Kind::servo;
+  servo.axis = -dem::Vec3::UnitZ();
+  servo.area = cell_area;
+  servo.servo_gain = cell_area / (k_bed * servo_tau);
+  servo.max_speed = 0.05;
+  // Approach at constant speed until the plunger carries a tenth of the first level, then servo.
+  phase_id = 3;
+  {
+    dem::WallMotion approach;
+    approach.kind = dem::WallMotion::Kind::constant_velocity;
+    approach.axis = -dem::Vec3::UnitZ();  // normal_stress() is measured along the axis
+    approach.area = cell_area;
+    approach.velocity = dem::Vec3(0, 0, -std::max(1e-3, (height - prepared_top) / approach_time));
+    sim.walls()[plunger].motion() = approach;
+    const double first = 0.1e6 * levels_mpa.front() / stress_scale;
+    while (sim.walls()[plunger].normal_stress() < first) {
+      if (plunger_height() < 0.5 * prepared_top)
+        throw dem::InputError("the plunger found no bed to press on (Sample/sample_mass_g too small?)");
+      sim.step();
+      if (sim.step_count() % history_every == 0) record();
+      progress.update(sim.time() / t_total_estimate, "approach");
+    }
+  }
+  sim.walls()[plunger].motion() = servo;
+
+  std::vector<LevelResult> results;
+  std::vector<coupling::ContactNetwork> networks;
+  std::vector<std::vector<double>> potentials;
+  std::unique_ptr<fem::conduction::VoxelConductivity> last_sigma;
+  std::unique_ptr<fem::conduction::ConductionSolver> last_solver;
+  coupling::CoarseGrainedFields last_fields;
+  std::vector<double> last_phase;
+  coupling::Grid fe_grid;
+  double t = sim.time();
+  for (std::size_t k = 0; k < levels_mpa.size(); ++k) {
+    const double target = 1e6 * levels_mpa[k] / stress_scale;
+    const double from = k == 0 ? 0.1 * target : 1e6 * levels_mpa[k - 1] / stress_scale;
+    const double t_ramp = ramp_time;
+    const double t0 = sim.time();
+    while (sim.time() < t0 + t_ramp - 0.5 * dt) {
+      const double s = std::min(1.0, (sim.time() - t0) / t_ramp);
+      sim.walls()[plunger].motion().target_stress = from + s * (target - from);
+      sim.step();
+      if (sim.step_count() % history_every == 0) record();
+      progress.update(sim.time() / t_total_estimate, "compress");
+    }
+    sim.walls()[plunger].motion().target_stress = target;
+    t = sim.time();
+    advance_to(t + hold_time, "hold");
+
+    // --- Analysis at this level.
+    LevelResult r;
+    r.stress = stress_scale * sim.walls()[plunger].normal_stress();
+    r.bed_height = plunger_height();
+    r.bulk_density = sample.mass / (cell_area * r.bed_height);
+    r.solid_fraction = sample.solid_volume / (cell_area * r.bed_height);
+    coupling::ContactNetwork net = coupling::build_contact_network(sim, conduction, "plunger", "floor");
+    coupling::ResistorNetwork rn = net.resistor_network();
+    rn.solve(1.0);
+    if (!(rn.total_current() > 0))
+      throw dem::InputError(dem::cat("no percolating path of touching grains between the plunger "
+                                     "and the floor at ", levels_mpa[k],
+                                     " MPa: nothing written (check the sample mass and the stress)"));
+    std::size_t grain_contacts = 0;
+    double radius_sum = 0;
+    for (const auto& c : net.contacts)
+      if (c.node_a < net.n_grains && c.node_b < net.n_grains) {
+        ++grain_contacts;
+        radius_sum += c.contact_radius;
+      }
+    r.contacts = grain_contacts;
+    r.coordination = 2.0 * double(grain_contacts) / double(net.n_grains);
+    r.contact_density = double(grain_contacts) / (cell_area * r.bed_height);
+    r.mean_radius = grain_contacts ? radius_sum / double(grain_contacts) : 0;
+    r.rho_network_2p = cell_area / (rn.effective_conductance() * r.bed_height);
+    // Four-probe on the network: mean potential of the grains whose centres lie within half a
+    // mean diameter of each probe plane.
+    const auto& ps = sim.system();
+    std::vector<double> zc(net.n_grains);
+    {
+      std::size_t free_index = ps.n_clumps();
+      for (std::size_t i = 0; i < ps.spheres.size(); ++i)
+        if (ps.spheres.clump[i] < 0) zc[free_index++] = ps.spheres.position[i].z();
+      for (std::size_t c = 0; c < ps.n_clumps(); ++c) zc[c] = ps.clumps.position[c].z();
+    }
+    const double z1 = z1_fraction * r.bed_height, z2 = z2_fraction * r.bed_height;
+    auto plane_potential = [&](double z) {
+      double s = 0;
+      int n = 0;
+      for (std::size_t g = 0; g < net.n_grains; ++g)
+        if (std::abs(zc[g] - z) < 0.5 * d_mean && std::isfinite(rn.potentials()[g])) {
+          s += rn.potentials()[g];
+          ++n;
+        }
+      if (n == 0) throw dem::InputError(dem::cat("no conducting grain at the probe plane z = ", z * 1e3, " mm"));
+      return s / n;
+    };
+    r.rho_network = (plane_potential(z2) - plane_potential(z1)) / (z2 - z1) * cell_area / rn.total_current();
+
+    // Fields on the cylinder's bounding box, phase image and FE on the inscribed square prism.
+    const std::vector<coupling::SolidSphere> solids = coupling::solid_spheres(sim);
+    coupling::Grid field_grid;
+    field_grid.lower = dem::Vec3(-0.5 * diameter, -0.5 * diameter, 0);
+    field_grid.upper = dem::Vec3(0.5 * diameter, 0.5 * diameter, r.bed_height);
+    for (int d = 0; d < 3; ++d)
+      field_grid.n[d] = std::max(2, int(std::lround((field_grid.upper[d] - field_grid.lower[d]) / kernel_width)));
+    last_fields = coupling::coarse_grain(sim, field_grid, {kernel_width, 3.0});
+    if (use_fe) {
+      const double half = 0.5 * diameter / std::sqrt(2.0);
+      fe_grid.lower = dem::Vec3(-half, -half, 0);
+      fe_grid.upper = dem::Vec3(half, half, r.bed_height);
+      for (int d = 0; d < 3; ++d)
+        fe_grid.n[d] = std::max(2, int(std::ceil((fe_grid.upper[d] - fe_grid.lower[d]) / voxel)));
+      last_phase = coupling::phase_image(solids, fe_grid, depth);
+      double mean = 0;
+      for (const double f : last_phase) mean += f / double(last_phase.size());
+      r.fe_solid_fraction = mean;
+      const double sigma_s = 1 / conduction.resistivity;
+      last_sigma = std::make_unique<fem::conduction::VoxelConductivity>(coupling::voxel_conductivity(
+          fe_grid, coupling::conductivity_image(last_phase, sigma_s, pore_ratio * sigma_s, mixing)));
+      fem::conduction::ConductionParameters cp;
+      cp.box_size = coupling::fe_box_size(fe_grid);
+      cp.n_cells = {{unsigned(fe_grid.n[0]), unsigned(fe_grid.n[1]), unsigned(fe_grid.n[2])}};
+      cp.conductivity_at_cell_centres = true;
+      cp.probe_z1 = z1;
+      cp.probe_z2 = z2;
+      cp.solver_tolerance = 1e-8;
+      cp.max_iterations = 5000;
+      last_solver = std::make_unique<fem::conduction::ConductionSolver>(communicator, cp, *last_sigma);
+      const auto fr = last_solver->run().back();
+      if (!(fr.effective_conductivity > 100 * pore_ratio * sigma_s))
+        throw dem::InputError(dem::cat("no percolating solid path in the phase image at ", levels_mpa[k],
+                                       " MPa (sigma_eff = ", fr.effective_conductivity,
+                                       " S/m is at the pore level): refine Conduction/voxel_mm"));
+      r.rho_fe = fr.four_probe_resistivity;
+      r.fe_dofs = double(fr.n_dofs);
+    }
+    results.push_back(r);
+    potentials.push_back(rn.potentials());
+    networks.push_back(std::move(net));
+    if (root && !context.quiet)
+      std::cerr << std::setprecision(4) << "study: " << levels_mpa[k] << " MPa: stress "
+                << r.stress * 1e-6 << " MPa, density " << r.bulk_density * 1e-3
+                << " g/cm3, rho_network " << r.rho_network * 1e6 << " uOhm m"
+                << (use_fe ? dem::cat(", rho_FE ", r.rho_fe * 1e6, " uOhm m") : std::string())
+                << std::endl;
+  }
+  progress.finish();
+  const double wall_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  // --- Everything computed: write (rank 0 writes the DEM/network files; FE is collective).
+  std::unique_ptr<dem::io::RunDirectory> dir;
+  if (root) {
+    dir = std::make_unique<dem::io::RunDirectory>(out.directory, "study");
+    dir->set_inputs(parameters_as_json(prm), context.parameter_file);
+    dir->set_seed(seed);
+    dir->set_ranks(int(dealii::Utilities::MPI::n_mpi_processes(communicator)));
+    dir->record("sample", sample.record());
+    dir->record("time_step_s", dt);
+    dir->record("stress_scale", stress_scale);
+    dir->record("servo_gain_m_per_s_Pa", servo.servo_gain);
+    dir->record("coke_resistivity_ohm_m", conduction.resistivity);
+    dir->record("contact_radius_model", conduction.radius_model == coupling::ContactRadiusModel::hertz_from_force ? "hertz" : "overlap");
+    dir->record("bulk_coefficient", conduction.bulk_coefficient);
+    dir->record("wall_time_s", wall_total);
+    dir->record("steps", sim.step_count());
+  }
+  MPI_Barrier(communicator);
+  if (use_fe && last_solver) {
+    const std::string pvtu = last_solver->write_output(out.directory.string(), "conduction", 0);
+    if (root) dir->add_output(pvtu);
+  }
+  if (!root) return 0;
+  dem::io::CsvTable summary({"stress_MPa", "target_MPa", "bed_height_mm", "bulk_density_g_cm3",
+                             "solid_fraction", "grain_contacts", "mean_coordination",
+                             "contact_density_per_mm3", "mean_contact_radius_um",
+                             "rho_network_uohm_m", "rho_network_two_probe_uohm_m", "rho_fe_uohm_m",
+                             "rho_network_over_rho_coke", "rho_fe_over_rho_coke", "fe_dofs",
+                             "fe_image_solid_fraction"});
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto& r = results[k];
+    summary.add_row({r.stress * 1e-6, levels_mpa[k], r.bed_height * 1e3, r.bulk_density * 1e-3,
+                     r.solid_fraction, double(r.contacts), r.coordination, r.contact_density * 1e-9,
+                     r.mean_radius * 1e6, r.rho_network * 1e6, r.rho_network_2p * 1e6, r.rho_fe * 1e6,
+                     r.rho_network / conduction.resistivity, r.rho_fe / conduction.resistivity,
+                     r.fe_dofs, r.fe_solid_fraction});
+  }
+  summary.write(dir->file("summary.csv"),
+                {"anode study: " + sample.population.recipe + ", resistivity vs stress by network (Holm + bulk) and FE (voxel image)",
+                 "stress_MPa is the measured plunger stress x stress_scale; rho_*_over_rho_coke is linear in the coke resistivity (calibration)"});
+  history.write(dir->file("history.csv"), {"phase: 0 feed/settle, 1 vibrate, 2 settle, 3 compression; stress physical (x stress_scale)"});
+  dem::io::write_spheres_vtu(sim, dir->file("spheres.vtu"));
+  dem::io::write_clumps_vtu(sim, dir->file("clumps.vtu"));
+  dem::io::save_checkpoint(sim, dir->file("state.h5"));
+  {
+    // The network of the last level: grain centres + electrode points, contacts with currents.
+    const auto& net = networks.back();
+    const auto& ps = sim.system();
+    std::vector<dem::Vec3> points(net.n_grains + 2);
+    std::size_t free_index = ps.n_clumps();
+    for (std::size_t i = 0; i < ps.spheres.size(); ++i)
+      if (ps.spheres.clump[i] < 0) points[free_index++] = ps.spheres.position[i];
+    for (std::size_t c = 0; c < ps.n_clumps(); ++c) points[c] = ps.clumps.position[c];
+    points[net.high_node] = dem::Vec3(0, 0, plunger_height());
+    points[net.ground_node] = dem::Vec3(0, 0, 0);
+    std::vector<std::pair<dem::index_t, dem::index_t>> lines;
+    std::vector<double> current, radius, force, conductance;
+    std::vector<double> phi = potentials.back();
+    for (const auto& c : net.contacts) {
+      lines.emplace_back(dem::index_t(c.node_a), dem::index_t(c.node_b));
+      const double pa = phi[c.node_a], pb = phi[c.node_b];
+      current.push_back(std::isfinite(pa) && std::isfinite(pb) ? c.conductance * (pa - pb) : 0.0);
+      radius.push_back(c.contact_radius);
+      force.push_back(c.normal_force);
+      conductance.push_back(c.conductance);
+    }
+    for (auto& p : phi)
+      if (!std::isfinite(p)) p = -1;  // floating grains
+    dem::io::VtuWriter w(points, lines);
+    w.add_point_scalar("potential_V", phi);
+    w.add_cell_scalar("current_A", current);
+    w.add_cell_scalar("contact_radius_m", radius);
+    w.add_cell_scalar("normal_force_N", force);
+    w.add_cell_scalar("conductance_S", conductance);
+    w.write(dir->file("network.vtu"));
+  }
+  {
+    const auto& g = last_fields.grid;
+    std::vector<dem::Vec3> centres;
+    std::vector<double> phi, szz;
+    for (int k = 0; k < g.n[2]; ++k)
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) {
+          centres.push_back(g.centre(i, j, k));
+          phi.push_back(last_fields.solid_fraction[g.index(i, j, k)]);
+          szz.push_back(stress_scale * last_fields.stress[g.index(i, j, k)][2]);
+        }
+    dem::io::VtuWriter w(centres);
+    w.add_point_scalar("solid_fraction", phi);
+    w.add_point_scalar("stress_zz_Pa", szz);
+    w.write(dir->file("fields.vtu"));
+    if (use_fe) {
+      std::vector<dem::Vec3> c2;
+      for (int k = 0; k < fe_grid.n[2]; ++k)
+        for (int j = 0; j < fe_grid.n[1]; ++j)
+          for (int i = 0; i < fe_grid.n[0]; ++i) c2.push_back(fe_grid.centre(i, j, k));
+      dem::io::VtuWriter p(c2);
+      p.add_point_scalar("voxel_solid_fraction", last_phase);
+      p.write(dir->file("phase_image.vtu"));
+    }
+  }
+  for (const char* f : {"summary.csv", "history.csv", "spheres.vtu", "clumps.vtu", "state.h5",
+                        "network.vtu", "fields.vtu"})
+    dir->add_output(f);
+  if (use_fe) dir->add_output("phase_image.vtu");
+  if (plots) {
+    // Debian's interpreter (python3-matplotlib) before whatever python3 the PATH holds.
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " scripts/plot_study.py '" + dir->path().string() + "' > /dev/null 2>&1";
+    if (std::system(cmd.c_str()) == 0) {
+      dir->add_output("resistivity_vs_stress.png");
+      dir->add_output("density_vs_stress.png");
+    } else {
+      dir->record("plots", "scripts/plot_study.py failed or python3-matplotlib is missing");
+    }
+  }
+  const auto& last = results.back();
+  dir->record("final_stress_MPa", last.stress * 1e-6);
+  dir->record("final_rho_network_uohm_m", last.rho_network * 1e6);
+  dir->record("final_rho_fe_uohm_m", last.rho_fe * 1e6);
+  dir->finish();
+  std::cout << std::setprecision(4) << "anode study: " << sample.population.recipe << ", "
+            << sample.mass * 1e3 << " g, " << system.n_clumps() << " grains in the "
+            << diameter * 1e3 << " mm cell, " << sim.step_count() << " steps\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const auto& r = results[k];
+    std::cout << "  " << r.stress * 1e-6 << " MPa: density " << r.bulk_density * 1e-3
+              << " g/cm3, Z = " << r.coordination << ", <a> = " << r.mean_radius * 1e6
+              << " um, rho network " << r.rho_network * 1e6 << " uOhm m";
+    if (use_fe) std::cout << ", rho FE (voxels) " << r.rho_fe * 1e6 << " uOhm m";
+    std::cout << '\n';
+  }
+  std::cout << "  wall time " << wall_total << " s\n  output: " << dir->path().string() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+Command study_command() {
+  return {"study", "compaction - conduction study of a coke bed (DEM + network + FE)",
+          "Feeds a recipe's grains into the 25.4 mm resistivity cell, settles and vibrates them, "
+          "compresses the bed with a servo plunger through stress levels up to 3 MPa, and at each "
+          "level computes the four-probe resistivity from the contact network (Hertz radii, Holm "
+          "constrictions, grain bulk path) and from FE on the voxelised packing. Writes "
+          "summary.csv, history.csv (stress-density curve), PNG plots, network.vtu (contact "
+          "currents), fields.vtu, phase_image.vtu, conduction_000.pvtu, grains VTK, state.h5, run.json.",
+          declare, run};
+}
+
+}  // namespace anode
