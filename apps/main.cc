@@ -59,12 +59,12 @@ int main(int argc, char** argv) {
     return 0;
   }
   const anode::Command* command = nullptr;
-  std::size_t first_option = 1;  // two-word commands ("shapes generate") take two arguments
+  std::size_t first_option = 1;  // "anode shapes generate" is "anode shapes-generate"
   for (const auto& c : anode::commands())
     if (c.name == args[0]) command = &c;
   if (!command && args.size() > 1)
     for (const auto& c : anode::commands())
-      if (c.name == args[0] + " " + args[1]) command = &c, first_option = 2;
+      if (c.name == args[0] + "-" + args[1]) command = &c, first_option = 2;
   if (!command) {
     std::cerr << "anode: unknown command '" << args[0] << "' (see anode --help)\n";
     return 2;

@@ -6,7 +6,8 @@
 // elongation and size. `anode shapes convert` turns a mesh or a folder of meshes (the user's own
 // scans) into sphere clumps with a chosen number of spheres or a volume tolerance and reports per
 // shape the volume error, the Wadell sphericity of mesh and clump and the sphere count; its
-// clumps.csv / shapes.csv load with dem::read_clump_library (see docs/shapes.md).
+// clumps.csv / shapes.csv load with dem::read_clump_library (see docs/shapes.md). The commands are
+// registered as shapes-generate and shapes-convert; main.cc also accepts the two-word form.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -137,7 +138,7 @@ int run_generate(ParameterHandler& prm, const CommandContext& context) {
     try {
       fractions.push_back(dem::fraction_from_sieves(name, 0));
     } catch (const dem::InputError& e) {
-      throw dem::InputError(std::string("Library/fractions: ") + e.what());
+      throw dem::InputError("Library/fractions: '" + name + "': " + e.what());
     }
   }
 
@@ -151,7 +152,7 @@ int run_generate(ParameterHandler& prm, const CommandContext& context) {
   }
   progress.finish();
 
-  dem::io::RunDirectory dir(root, "shapes generate");
+  dem::io::RunDirectory dir(root, "shapes-generate");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
   dir.set_seed(seed);
   dir.start_phase("write");
@@ -288,7 +289,7 @@ int run_convert(ParameterHandler& prm, const CommandContext& context) {
   }
   progress.finish();
 
-  dem::io::RunDirectory dir(root, "shapes convert");
+  dem::io::RunDirectory dir(root, "shapes-convert");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
   dir.set_seed(o.seed);
   dir.start_phase("write");
@@ -334,7 +335,7 @@ int run_convert(ParameterHandler& prm, const CommandContext& context) {
 }  // namespace
 
 Command shapes_generate_command() {
-  return {"shapes generate", "write the coke grain shape library (binary STL per fraction)",
+  return {"shapes-generate", "write the coke grain shape library (binary STL per fraction)",
           "Generates irregular, crushed-grain-like closed meshes (a rough ball cut by random "
           "fracture planes and stretched) whose Wadell sphericities are uniform in a chosen "
           "range, as binary STL in <directory>/<fraction>/grain_NNN.stl (millimetres), with "
@@ -344,7 +345,7 @@ Command shapes_generate_command() {
 }
 
 Command shapes_convert_command() {
-  return {"shapes convert", "STL (or OBJ/PLY/OFF) grain meshes -> sphere clumps, with a fit report",
+  return {"shapes-convert", "STL (or OBJ/PLY/OFF) grain meshes -> sphere clumps, with a fit report",
           "Approximates each closed mesh by inscribed spheres (greedy maximal coverage of "
           "medial-axis candidates), with a fixed number of spheres or until a volume tolerance "
           "is met, and writes clumps.csv (members in the principal frame, metres) and shapes.csv "
