@@ -48,6 +48,7 @@ endif()
 anode_test_executable(apps_tests
   SOURCES
     apps/test_command_line.cc
+    apps/test_lab_scenes.cc
     apps/test_shapes_cli.cc
     apps/test_fit_burgers.cc
     apps/test_loop_cli.cc

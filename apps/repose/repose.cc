@@ -167,10 +167,12 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     }
   }
   progress.finish();
-  if (!feeder.done())
-    throw dem::InputError(dem::cat("repose: only ", feeder.inserted(), " of ", feeder.size(),
+  if (!feeder.done()) {
+    dir.fail(dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains entered the funnel"));
+    throw dem::SimulationError(dem::cat("repose: only ", feeder.inserted(), " of ", feeder.size(),
                                    " grains entered the funnel in time (it clogged or drains too "
                                    "slowly); widen Funnel/orifice_diameter_mm or lengthen run_time_s"));
+  }
 
   // --- Heap surface and fit.
   dir.start_phase("fit");

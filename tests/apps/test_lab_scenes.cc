@@ -1,0 +1,105 @@
+// The dry-packing laboratory scenes through the command line: a small VBD run (the mass of the
+// generated sample closes within 1 %, VBD = mass / (area x height) as defined, a physical
+// porosity, readable bed fields) and bad sample input rejected before anything is written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vtkDataArray.h>
+#include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridReader.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string err;
+};
+
+Result anode(const std::string& args) {
+  const char* binary = std::getenv("ANODE_BINARY");
+  EXPECT_NE(binary, nullptr) << "ANODE_BINARY is not set (run through ctest)";
+  const fs::path err = fs::temp_directory_path() / ("anode_lab_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(binary ? binary : "anode") + " " + args + " > /dev/null 2> " + err.string();
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err);
+  std::stringstream s;
+  s << in.rdbuf();
+  fs::remove(err);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+}
+
+// The one data row of a CSV with '#' comments, by column name.
+std::map<std::string, double> csv_row(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line, header, row;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) header = line; else if (row.empty()) row = line;
+  }
+  std::map<std::string, double> out;
+  std::stringstream h(header), r(row);
+  std::string name, value;
+  while (std::getline(h, name, ',') && std::getline(r, value, ',')) out[name] = std::atof(value.c_str());
+  return out;
+}
+
+std::string reference_option() {
+  const char* env = std::getenv("ANODE_REFERENCE_DIR");
+  return std::string(" --set Sample/reference_directory=") + (env ? env : ANODE_REFERENCE_DIR);
+}
+
+TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
+  const fs::path out = fs::temp_directory_path() / "anode_lab" / "vbd_small";
+  fs::remove_all(out);
+  const Result r = anode("vbd --quiet --out " + out.string() + reference_option() +
+                         " --set Sample/fraction=-4+8 --set Sample/sample_mass_g=1"
+                         " --set Feed/feed_time_s=0.05 --set Feed/settle_time_s=0.1"
+                         " --set Vibration/duration_s=0.05 --set Vibration/settle_time_s=0.05"
+                         " --set Feed/release_height_mm=15");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream run(out / "run.json");
+  std::stringstream s;
+  s << run.rdbuf();
+  EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos);
+  auto summary = csv_row(out / "summary.csv");
+  EXPECT_NEAR(summary["sample_mass_g"], 1.0, 0.01);  // mass closure of the population, all in the cylinder
+  const double area_cm2 = 3.14159265358979 * 1.85 * 1.85;
+  EXPECT_NEAR(summary["vbd_g_cm3"], summary["sample_mass_g"] / (area_cm2 * 0.1 * summary["bed_height_mm"]), 1e-6);
+  EXPECT_LE(summary["bed_height_mm"], summary["max_height_mm"]);
+  EXPECT_GT(summary["interparticle_porosity"], 0.2);  // a poured bed of grains, not a solid
+  EXPECT_LT(summary["interparticle_porosity"], 0.9);
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName((out / "bed.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  EXPECT_EQ(grid->GetNumberOfPoints(), vtkIdType(summary["spheres"]));
+  for (const char* name : {"class", "body_coordination", "layer_solid_fraction", "wall_contacts"})
+    EXPECT_NE(grid->GetPointData()->GetArray(name), nullptr) << name;
+  fs::remove_all(out);
+}
+
+TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
+  const fs::path out = fs::temp_directory_path() / "anode_lab" / "vbd_bad";
+  fs::remove_all(out);
+  // An unknown recipe, and a fraction whose apparent density is not given (-100+200).
+  for (const std::string bad : {" --set Sample/recipe=S9", " --set Sample/fraction=-100+200"}) {
+    const Result r = anode("vbd --quiet --out " + out.string() + reference_option() + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+}
+
+}  // namespace
