@@ -23,6 +23,7 @@ add_library(dem
   src/particles/particle_system.cc
   src/particles/recipe.cc
   src/scenes/container.cc
+  src/scenes/dsr.cc
   src/scenes/grain_feed.cc
   src/walls/wall.cc
 )

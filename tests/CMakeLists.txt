@@ -34,6 +34,7 @@ anode_test_executable(dem_tests
     dem/test_grain_feed.cc
     dem/test_recipe.cc
     dem/test_burgers_contact.cc
+    dem/test_dsr.cc
   LIBRARIES dem models)  # models: closed-form Burger's responses (test side only; dem has no Ceres)
 target_include_directories(dem_tests PRIVATE ${HDF5_INCLUDE_DIRS})
 # The thesis reference tables (recipes, size fractions): the copy shipped in data/reference.

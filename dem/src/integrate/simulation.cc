@@ -162,7 +162,8 @@ real Simulation::critical_time_step() const {
     real k_max = 0;
     for (std::size_t a = 0; a < m.size(); ++a)
       for (std::size_t b = 0; b < m.size(); ++b)
-        k_max = std::max({k_max, m.pair(a, b).normal_stiffness, m.pair(a, b).tangential_stiffness});
+        if (m.pair(a, b).normal_model != NormalModel::burgers)  // Burger's pairs: see below
+          k_max = std::max({k_max, m.pair(a, b).normal_stiffness, m.pair(a, b).tangential_stiffness});
     // Two bodies of the smallest contact mass: omega^2 = k / m*, m* = m/2; dt_crit = 2/omega.
     dt = 2 * std::sqrt(0.5 * system_.smallest_contact_mass() / k_max);
   }

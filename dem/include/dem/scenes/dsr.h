@@ -1,0 +1,75 @@
+#pragma once
+// Dynamic shear rheometer in silico (thesis sections 7.4-7.7, 8.6.2): a pitch disc of spheres
+// in hcp packing between two parallel plates, the lower fixed, the upper rotating
+// sinusoidally about the disc axis (strain controlled). From the torque T(t) on the upper
+// plate and its rotation theta(t):
+//   tau_max = 2 T / (pi r^3)   (eq 7.8 / 8.2),   gamma_max = theta r / h   (eq 7.9 / 8.3),
+//   G* = tau_max / gamma_max   (eq 7.10 / 8.4),  G' = G* cos(delta), G'' = G* sin(delta),
+// with amplitudes and the phase lag delta from least-squares fits of
+// a sin(wt) + b cos(wt) + c + d t to both signals over whole cycles (not peak timing).
+//
+// Frequency amplification (section 7.6): the test at frequency f runs at xi f with both
+// dashpots divided by xi (fewer steps per cycle); xi = 1 disables it.
+//
+// Plate coupling: pitch-plate contacts are Burger's with the pitch's values and R* = r, the
+// rigid-partner limit of eq 7.15 (no separate plate stiffness). Every contact of the sample
+// then has a complex stiffness proportional to the same G*_Burgers(omega), so in the
+// quasi-static limit G*_DEM(omega) = alpha G*_Burgers(omega) with a constant lattice factor
+// alpha and delta_DEM = delta_Burgers. alpha is calibrated at one frequency (as the thesis
+// calibrates its plate stiffness at 60 Hz); inertia and the time step cause the departures
+// (docs/rheology.md).
+#include <functional>
+
+#include "dem/contact/burgers_parameters.h"
+#include "dem/core/types.h"
+
+namespace dem {
+
+struct DsrSample {
+  real element_radius = 0.08e-3;  ///< R of the hcp spheres [m] (thesis 0.08 mm)
+  real diameter = 12e-3;          ///< disc diameter [m] (thesis 12 mm)
+  real height = 2e-3;             ///< disc thickness target [m] (thesis 2 mm); the plate gap is
+                                  ///< the lattice height that fits
+  real overlap_fraction = 0.02;   ///< neighbours overlap by this fraction of the diameter
+  real density = 1310;            ///< [kg/m^3] (pitch, table 8.2)
+  BurgersMaterial pitch;          ///< macroscale Burger's parameters [Pa, Pa.s] at the test temperature
+};
+
+struct DsrTest {
+  real frequency = 1;             ///< test frequency f [Hz] (before amplification)
+  real amplification = 1;         ///< xi >= 1: simulated at xi f with dashpots / xi
+  real strain_amplitude = 0.01;   ///< gamma_max at the rim [-]
+  int settle_cycles = 1;          ///< cycles run before the fit window
+  int fit_cycles = 1;             ///< whole cycles fitted
+  real time_step_fraction = 0.1;  ///< dt = this x the critical step (and at most 1/200 cycle)
+};
+
+struct DsrResult {
+  real frequency = 0;            ///< f [Hz] (the material frequency, before amplification)
+  real simulated_frequency = 0;  ///< xi f [Hz]
+  real time_step = 0;            ///< [s]
+  std::size_t steps = 0;
+  std::size_t n_spheres = 0;
+  real radius = 0, gap = 0;      ///< disc radius r and plate gap h [m]
+  real torque_amplitude = 0;     ///< T [N m]
+  real angle_amplitude = 0;      ///< theta [rad]
+  real stress_amplitude = 0;     ///< tau_max [Pa]
+  real strain_amplitude = 0;     ///< gamma_max [-]
+  real complex_modulus = 0;      ///< |G*| [Pa]
+  real phase_angle = 0;          ///< delta [rad]
+  real storage_modulus = 0;      ///< G' [Pa]
+  real loss_modulus = 0;         ///< G'' [Pa]
+  real torque_fit_residual = 0;  ///< rms residual of the torque fit / T [-]
+};
+
+/// Builds the disc and runs one oscillation test. Throws InputError on bad parameters.
+/// `progress` (optional) is called with the fraction done.
+DsrResult run_dsr(const DsrSample& sample, const DsrTest& test,
+                  const std::function<void(double)>& progress = {});
+
+/// Least-squares fit y(t) = a sin(w t) + b cos(w t) + c + d t; returns {amplitude, phase}
+/// with y = amplitude sin(w t + phase) + trend, and the rms residual in `residual`.
+std::pair<real, real> fit_sinusoid(const std::vector<real>& t, const std::vector<real>& y, real omega,
+                                   real* residual = nullptr);
+
+}  // namespace dem

@@ -1,0 +1,147 @@
+#include "dem/scenes/dsr.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <vector>
+
+#include "dem/core/error.h"
+#include "dem/integrate/simulation.h"
+#include "dem/particles/particle_system.h"
+#include "dem/walls/wall.h"
+
+namespace dem {
+
+std::pair<real, real> fit_sinusoid(const std::vector<real>& t, const std::vector<real>& y, real omega,
+                                   real* residual) {
+  Eigen::MatrixXd a(t.size(), 4);
+  Eigen::VectorXd b(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    a.row(Eigen::Index(k)) << std::sin(omega * t[k]), std::cos(omega * t[k]), 1.0, t[k] - t.front();
+    b(Eigen::Index(k)) = y[k];
+  }
+  const Eigen::Vector4d x = a.colPivHouseholderQr().solve(b);
+  if (residual) *residual = std::sqrt((a * x - b).squaredNorm() / double(t.size()));
+  // a sin + b cos = A sin(w t + phase), A = hypot(a, b), phase = atan2(b, a)
+  return {std::hypot(x(0), x(1)), std::atan2(x(1), x(0))};
+}
+
+DsrResult run_dsr(const DsrSample& sample, const DsrTest& test, const std::function<void(double)>& progress) {
+  const real r = sample.element_radius;
+  if (!(r > 0) || !(sample.diameter > 4 * r) || !(sample.height > 2 * r))
+    throw InputError(cat("DSR sample: element radius ", r, " m, diameter ", sample.diameter, " m, height ",
+                         sample.height, " m: need diameter > 4 R and height > 2 R"));
+  if (!(sample.overlap_fraction >= 0 && sample.overlap_fraction < 0.2))
+    throw InputError(cat("DSR sample: overlap_fraction = ", sample.overlap_fraction, " must be in [0, 0.2)"));
+  if (!(test.frequency > 0) || !(test.amplification >= 1) || !(test.strain_amplitude > 0) ||
+      test.fit_cycles < 1 || test.settle_cycles < 0)
+    throw InputError(cat("DSR test: frequency ", test.frequency, " Hz, amplification ", test.amplification,
+                         ", strain ", test.strain_amplitude, ", cycles ", test.settle_cycles, "+", test.fit_cycles,
+                         ": need f > 0, xi >= 1, strain > 0, fit_cycles >= 1"));
+
+  // Materials: pitch (Burger's, dashpots divided by xi) and the plates (elastic; the
+  // pitch-plate pair is Burger's with the pitch's values).
+  MaterialTable materials;
+  Material pitch;
+  pitch.name = "pitch";
+  pitch.density = sample.density;
+  pitch.friction = 0.5;
+  BurgersMaterial b = sample.pitch;
+  for (auto* e : {&b.normal, &b.tangential}) {
+    e->maxwell_viscosity /= test.amplification;
+    e->kelvin_viscosity /= test.amplification;
+  }
+  pitch.burgers = b;
+  Material plate;
+  plate.name = "plate";
+  plate.friction = 0.5;
+  // The plates never touch each other; their own (linear) pair stiffness only enters the
+  // critical time step, so it is set to the pitch's contact stiffness 4 R Km.
+  plate.normal_stiffness = plate.tangential_stiffness = 4 * r * b.normal.maxwell_stiffness;
+  materials.add(pitch);
+  materials.add(plate);
+  materials.finalize();
+  ParticleSystem system(materials, 1.0);
+
+  // hcp: triangular layers of spacing d, layer distance sqrt(2/3) d, ABAB stacking.
+  const real d = 2 * r * (1 - sample.overlap_fraction);
+  const real layer = std::sqrt(2.0 / 3.0) * d;
+  const real disc_radius = 0.5 * sample.diameter;
+  const int n_layers = std::max(2, int(std::floor((sample.height - d) / layer)) + 1);
+  const real z0 = r - 0.5 * sample.overlap_fraction * 2 * r;  // overlaps the lower plate like a neighbour
+  const int n_side = int(std::ceil(disc_radius / d)) + 2;
+  for (int l = 0; l < n_layers; ++l) {
+    const real shift_x = (l % 2) ? 0.5 * d : 0.0, shift_y = (l % 2) ? d / (2 * std::sqrt(3.0)) : 0.0;
+    for (int j = -2 * n_side; j <= 2 * n_side; ++j)
+      for (int i = -2 * n_side; i <= 2 * n_side; ++i) {
+        const real x = (i + 0.5 * (j & 1)) * d + shift_x;
+        const real y = j * d * std::sqrt(3.0) / 2 + shift_y;
+        if (std::hypot(x, y) > disc_radius - r) continue;
+        system.add_sphere(Vec3(x, y, z0 + l * layer), r, 0);
+      }
+  }
+  const real gap = z0 + (n_layers - 1) * layer + z0;
+
+  const real omega_sim = 2 * pi * test.frequency * test.amplification;
+  const real theta0 = test.strain_amplitude * gap / disc_radius;  // eq 7.9 inverted
+  std::vector<Wall> walls;
+  walls.emplace_back("lower_plate", PlaneGeometry{Vec3::Zero(), Vec3::UnitZ()}, 1);
+  walls.emplace_back("upper_plate", PlaneGeometry{Vec3(0, 0, gap), -Vec3::UnitZ()}, 1);
+  SimulationSettings settings;
+  settings.gravity = Vec3::Zero();
+  // The time step: a fraction of the critical step, at most 1/200 cycle, and a whole number of
+  // steps per cycle (the fit windows hold whole cycles).
+  const real period = 2 * pi / omega_sim;
+  const real critical = Simulation(system, walls, settings).critical_time_step();
+  const std::size_t steps_per_cycle = std::size_t(
+      std::ceil(period / std::min(test.time_step_fraction * critical, period / 200)));
+  settings.time_step = period / real(steps_per_cycle);
+  Simulation run(system, std::move(walls), settings);
+  run.setup();  // at rest: the contacts start force-free
+  WallMotion& motion = run.walls()[1].motion();
+  motion.rotation_axis = Vec3::UnitZ();
+  motion.rotation_centre = Vec3(0, 0, gap);
+  motion.rotation_amplitude = theta0;
+  motion.rotation_frequency = test.frequency * test.amplification;
+
+  const std::size_t total = steps_per_cycle * std::size_t(test.settle_cycles + test.fit_cycles);
+  const std::size_t fit_start = steps_per_cycle * std::size_t(test.settle_cycles);
+  std::vector<real> times, torques, angles;
+  real angle = 0;  // the rotation the contacts see: sum of omega(t) dt
+  for (std::size_t k = 0; k < total; ++k) {
+    run.step();
+    angle += run.walls()[1].angular_velocity().z() * run.settings().time_step;
+    if (k >= fit_start) {
+      times.push_back(run.time());
+      torques.push_back(-run.walls()[1].torque.z());  // torque applied to the sample
+      angles.push_back(angle);
+    }
+    if (progress && k % 1000 == 0) progress(double(k) / double(total));
+  }
+
+  DsrResult out;
+  out.frequency = test.frequency;
+  out.simulated_frequency = test.frequency * test.amplification;
+  out.time_step = run.settings().time_step;
+  out.steps = total;
+  out.n_spheres = system.n_spheres();
+  out.radius = disc_radius;
+  out.gap = gap;
+  real residual = 0;
+  const auto [torque_amplitude, torque_phase] = fit_sinusoid(times, torques, omega_sim, &residual);
+  const auto [angle_amplitude, angle_phase] = fit_sinusoid(times, angles, omega_sim);
+  out.torque_amplitude = torque_amplitude;
+  out.angle_amplitude = angle_amplitude;
+  out.torque_fit_residual = residual / torque_amplitude;
+  out.stress_amplitude = 2 * torque_amplitude / (pi * std::pow(disc_radius, 3));  // eq 7.8
+  out.strain_amplitude = angle_amplitude * disc_radius / gap;                      // eq 7.9
+  out.complex_modulus = out.stress_amplitude / out.strain_amplitude;               // eq 7.10
+  real delta = torque_phase - angle_phase;
+  while (delta > pi) delta -= 2 * pi;
+  while (delta < -pi) delta += 2 * pi;
+  out.phase_angle = delta;
+  out.storage_modulus = out.complex_modulus * std::cos(delta);  // eq 7.11
+  out.loss_modulus = out.complex_modulus * std::sin(delta);     // eq 7.12
+  return out;
+}
+
+}  // namespace dem
