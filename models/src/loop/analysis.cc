@@ -548,7 +548,7 @@ LoopResult run_loop(const Dataset& d, const LoopOptions& o) {
       }
     }
     const std::size_t n_free = base_problem.free.size() + e.parameters.size();
-    if (c.reason.empty() && d.n_rows() * d.outputs.size() <= n_free + 1)
+    if (c.reason.empty() && d.n_rows() * d.outputs.size() <= n_free)
       c.reason = "too few values for its parameters";
     if (!c.reason.empty()) {
       result.candidates.push_back(c);
@@ -569,12 +569,15 @@ LoopResult run_loop(const Dataset& d, const LoopOptions& o) {
       f.param_index = int(k);
       p.free.push_back(f);
     }
+    // Starts: the baseline solution and the declared base values, each with every effect start
+    // (an effect can move the base parameters far from the baseline's compromise).
     std::vector<std::vector<double>> cand_thetas;
-    for (const auto& s : starts) {
-      auto eff = effects;
-      eff.back().values = s;
-      cand_thetas.push_back(p.theta_of(b, eff));
-    }
+    for (const auto* bb : {&b, &base_problem.base})
+      for (const auto& s : starts) {
+        auto eff = effects;
+        eff.back().values = s;
+        cand_thetas.push_back(p.theta_of(*bb, eff));
+      }
     Solution sol = multistart(p, rows, cand_thetas);
     if (sol.ok) {
       std::vector<bool> base_free(b.size(), false);
@@ -612,7 +615,8 @@ LoopResult run_loop(const Dataset& d, const LoopOptions& o) {
   if (!result.candidates.empty() && result.candidates[0].fitted && result.candidates[0].fit.identifiable) {
     const auto& best = result.candidates[0].fit;
     const bool better = best.bic < base_fit.bic - o.delta_bic &&
-                        best.errors.cv_rmse_normalised < base_fit.errors.cv_rmse_normalised;
+                        best.errors.cv_rmse_normalised < base_fit.errors.cv_rmse_normalised &&
+                        best.errors.cv_rmse < base_fit.errors.cv_rmse;
     if (result.before.systematic && better) result.selected = 0;
   }
   auto fmt = [](double v) { return dem::cat(v); };

@@ -11,7 +11,8 @@
 //  3. fit every catalog effect not already in the baseline, ranked by cross-validated RMSE
 //     of the normalised residuals and by BIC = chi^2 + k ln n (AIC = chi^2 + 2k also given);
 //  4. select the best effect if a systematic residual exists, its BIC beats the baseline's by
-//     more than LoopOptions::delta_bic and its CV error is lower; report the corrected fit.
+//     more than LoopOptions::delta_bic and its CV errors (normalised and in the output's unit)
+//     are both lower; report the corrected fit.
 #include <cstdint>
 #include <string>
 #include <vector>
