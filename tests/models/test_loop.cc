@@ -87,12 +87,23 @@ TEST(VerificationLoopResistivity, ContactFilmIsTraced) { expect_traced(Family::r
 TEST(VerificationLoopResistivity, TemperatureDependenceIsTraced) {
   expect_traced(Family::resistivity, "resistivity.temperature_dependence", 22);
 }
+TEST(VerificationLoopResistivity, PlasticContactGrowthIsTraced) {
+  expect_traced(Family::resistivity, "resistivity.plastic_contact_growth", 41);
+}
+TEST(VerificationLoopResistivity, SizeDependentResistivityIsTraced) {
+  expect_traced(Family::resistivity, "resistivity.size_dependent_resistivity", 41);
+}
+TEST(VerificationLoopResistivity, BulkConductionAreaIsTraced) {
+  expect_traced(Family::resistivity, "resistivity.bulk_conduction_area", 41);
+}
 TEST(VerificationLoopResistivity, NullDatasetHasNoSystematicResidual) { expect_null(Family::resistivity, 23); }
 
 TEST(VerificationLoopPacking, SizeDependentDensityIsTraced) {
   expect_traced(Family::packing, "packing.size_dependent_density", 31);
 }
 TEST(VerificationLoopPacking, WallEffectIsTraced) { expect_traced(Family::packing, "packing.wall_effect", 32); }
+TEST(VerificationLoopPacking, BedHeightIsTraced) { expect_traced(Family::packing, "packing.bed_height", 41); }
+TEST(VerificationLoopPacking, FinesCohesionIsTraced) { expect_traced(Family::packing, "packing.fines_cohesion", 41); }
 TEST(VerificationLoopPacking, NullDatasetHasNoSystematicResidual) { expect_null(Family::packing, 33); }
 
 TEST(UnitLoopStatistics, ChiSquareTail) {
