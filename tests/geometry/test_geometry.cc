@@ -107,18 +107,24 @@ TEST(VerificationClump, UnionAreaOfTwoOverlappingSpheresMatchesClosedForm) {
 TEST(VerificationClump, SphereMeshIsOneSphereAndEllipsoidErrorFallsWithCount) {
   ClumpFitOptions o;
   o.n_spheres = 1;
-  const TriangleMesh sphere = make_ellipsoid(Vec3(1, 1, 1), 4);
+  const TriangleMesh sphere = make_ellipsoid(Vec3(1, 1, 1), 3);
   const ClumpFit one = fit_clump(sphere, o, "sphere");
   ASSERT_EQ(one.n_spheres(), 1u);
-  // The inscribed sphere of the polyhedron: radius ~ 1, volume error ~ mesh error (~0.3 %).
-  EXPECT_NEAR(one.record.shape.members[0].radius, 1, 0.01);
+  // The inscribed sphere of the polyhedron: its radius is the smallest distance from the centre
+  // to a face plane; the volume error is then that of the polyhedron (~1 %).
+  real inradius = 1;
+  for (const auto& t : sphere.triangles) {
+    const Vec3 &a = sphere.vertices[t[0]], &b = sphere.vertices[t[1]], &c = sphere.vertices[t[2]];
+    inradius = std::min(inradius, std::abs(a.dot((b - a).cross(c - a).normalized())));
+  }
+  EXPECT_NEAR(one.record.shape.members[0].radius / inradius, 1, 0.005);
   EXPECT_NEAR(one.record.volume_error(), 0, 0.03);
   EXPECT_NEAR(one.record.mesh_sphericity, 1, 1e-3);
   EXPECT_NEAR(one.record.clump_sphericity, 1, 1e-3);
 
   const TriangleMesh ellipsoid = make_ellipsoid(Vec3(2, 1, 0.6), 2);
-  o.volume_samples = 5000;
-  o.candidates = 800;
+  o.volume_samples = 4000;
+  o.candidates = 500;
   real previous = -1;
   for (const int n : {2, 8, 32}) {
     o.n_spheres = n;
