@@ -125,7 +125,7 @@ TEST(UnitLoopSynth, DeterministicForASeed) {
 }
 
 // --- Bad input: each message names the entry, column or row.
-struct BadInput : ::testing::Test {
+struct UnitLoopBadInput : ::testing::Test {
   fs::path dir = scratch("bad");
   void SetUp() override {
     SynthOptions o;
@@ -155,19 +155,19 @@ struct BadInput : ::testing::Test {
   }
 };
 
-TEST_F(BadInput, MisnamedColumn) {
+TEST_F(UnitLoopBadInput, MisnamedColumn) {
   replace(dir / "dataset.json", "\"pressure_MPa\"", "\"pressure_Mpa\"");
   EXPECT_NE(error().find("column 'pressure_Mpa': no such column"), std::string::npos) << error();
 }
-TEST_F(BadInput, UnitNotOfTheFamily) {
+TEST_F(UnitLoopBadInput, UnitNotOfTheFamily) {
   replace(dir / "dataset.json", "\"unit\": \"MPa\"", "\"unit\": \"Hz\"");
   EXPECT_NE(error().find("unit 'Hz' does not match quantity 'pressure'"), std::string::npos) << error();
 }
-TEST_F(BadInput, QuantityNotOfTheFamily) {
+TEST_F(UnitLoopBadInput, QuantityNotOfTheFamily) {
   replace(dir / "dataset.json", "\"quantity\": \"pressure\"", "\"quantity\": \"frequency\"");
   EXPECT_NE(error().find("quantity 'frequency' is not an input of family resistivity"), std::string::npos) << error();
 }
-TEST_F(BadInput, NaNNamesLineAndColumn) {
+TEST_F(UnitLoopBadInput, NaNNamesLineAndColumn) {
   std::ifstream in(dir / "measured.csv");
   std::string header, comment, first;
   std::getline(in, comment);
@@ -177,7 +177,7 @@ TEST_F(BadInput, NaNNamesLineAndColumn) {
   const std::string e = error();
   EXPECT_NE(e.find(":3: column 1 (pressure_MPa)"), std::string::npos) << e;
 }
-TEST_F(BadInput, FewerRowsThanParameters) {
+TEST_F(UnitLoopBadInput, FewerRowsThanParameters) {
   replace(dir / "dataset.json", "\"effects\": []", "\"effects\": [\"resistivity.contact_film\"]");
   replace(dir / "dataset.json", "\"calibratable\": [\"grain_resistivity_uOhm_m\"]",
           "\"calibratable\": [\"grain_resistivity_uOhm_m\", \"youngs_modulus_GPa\", \"poisson_ratio\", "
@@ -193,11 +193,11 @@ TEST_F(BadInput, FewerRowsThanParameters) {
   std::ofstream(dir / "measured.csv") << s.substr(0, pos);
   EXPECT_NE(error().find("need more rows than parameters"), std::string::npos) << error();
 }
-TEST_F(BadInput, UnknownCalibratableParameter) {
+TEST_F(UnitLoopBadInput, UnknownCalibratableParameter) {
   replace(dir / "dataset.json", "\"calibratable\": [\"grain_resistivity_uOhm_m\"]", "\"calibratable\": [\"rho\"]");
   EXPECT_NE(error().find("calibratable: 'rho' is not a parameter"), std::string::npos) << error();
 }
-TEST_F(BadInput, MissingUncertainty) {
+TEST_F(UnitLoopBadInput, MissingUncertainty) {
   replace(dir / "dataset.json", ", \"uncertainty\": {\"relative\": 0.02}", "");
   EXPECT_NE(error().find("an output needs \"uncertainty\""), std::string::npos) << error();
 }
