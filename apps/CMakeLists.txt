@@ -19,6 +19,7 @@ add_executable(anode
   tilt/tilt.cc
   repose/repose.cc
   fit_burgers/fit_burgers.cc
+  dsr/dsr.cc
   loop/loop.cc
   study/study.cc
   shapes/shapes.cc

@@ -9,6 +9,7 @@ Command vbd_command();
 Command tilt_command();
 Command repose_command();
 Command fit_burgers_command();
+Command dsr_command();
 Command loop_command();
 Command loop_synth_command();
 Command study_command();
@@ -23,6 +24,7 @@ const std::vector<Command>& commands() {
       tilt_command(),
       repose_command(),
       fit_burgers_command(),
+      dsr_command(),
       loop_command(),
       loop_synth_command(),
       study_command(),
