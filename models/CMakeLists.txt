@@ -8,6 +8,7 @@ endif()
 add_library(models
   src/burgers.cc
   src/burgers_fit.cc
+  src/burgers_temperature.cc
   src/compressible_packing.cc
   src/sweep_csv.cc
   src/loop/analysis.cc

@@ -66,7 +66,7 @@ target_link_libraries(sc_array_sweep PRIVATE fem)
 anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc coupling/test_fields.cc LIBRARIES coupling)
 
 # Analytic material models and their fits (Burger's model, Ceres).
-anode_test_executable(models_tests SOURCES models/test_burgers.cc models/test_sweep_csv.cc models/test_loop.cc models/test_compressible_packing.cc LIBRARIES models)
+anode_test_executable(models_tests SOURCES models/test_burgers.cc models/test_burgers_temperature.cc models/test_sweep_csv.cc models/test_loop.cc models/test_compressible_packing.cc LIBRARIES models)
 target_compile_definitions(models_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
 
 # dem_geometry: meshes, grain shapes, STL -> clump fitting (CGAL, Assimp).
