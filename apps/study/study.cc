@@ -323,17 +323,18 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   servo.area = cell_area;
   servo.servo_gain = cell_area / (k_bed * servo_tau);
   servo.max_speed = 0.05;
-  // Approach at constant speed until the plunger carries a tenth of the first level, then servo.
+  // Approach at full speed until the plunger carries 5 % of the first level, then servo.
   phase_id = 3;
   {
-    dem::WallMotion approach;
-    approach.kind = dem::WallMotion::Kind::constant_velocity;
-    approach.axis = -dem::Vec3::UnitZ();  // normal_stress() is measured along the axis
-    approach.area = cell_area;
-    approach.velocity = dem::Vec3(0, 0, -std::max(1e-3, (height - prepared_top) / approach_time));
-    sim.walls()[plunger].motion() = approach;
+    // (A servo at full speed while unloaded: Kind::constant_velocity moves by v t from t = 0.)
     const double first = 0.1e6 * levels_mpa.front() / stress_scale;
-    while (sim.walls()[plunger].normal_stress() < first) {
+    const double speed = std::max(1e-3, (height - prepared_top) / approach_time);
+    dem::WallMotion approach = servo;
+    approach.target_stress = first;
+    approach.max_speed = speed;
+    approach.servo_gain = speed / first;
+    sim.walls()[plunger].motion() = approach;
+    while (sim.walls()[plunger].normal_stress() < 0.5 * first) {
       if (plunger_height() < 0.5 * prepared_top)
         throw dem::InputError("the plunger found no bed to press on (Sample/sample_mass_g too small?)");
       sim.step();
