@@ -97,7 +97,7 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "approach_time_s", 0.4, 1e-3, 1e4, "Time for the plunger to reach the bed [s].");
   declare_real(prm, "ramp_time_s", 0.05, 1e-4, 1e4, "Ramp from one stress level to the next [s].");
   declare_real(prm, "hold_time_s", 0.05, 1e-4, 1e4, "Hold at each level before the analysis [s].");
-  declare_real(prm, "servo_time_constant_s", 0.01, 1e-5, 1e3,
+  declare_real(prm, "servo_time_constant_s", 0.002, 1e-5, 1e3,
                "Response time of the servo: gain = A / (K_bed tau), K_bed estimated from k_n.");
   prm.leave_subsection();
   prm.enter_subsection("Conduction");
