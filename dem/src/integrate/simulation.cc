@@ -189,7 +189,15 @@ void Simulation::setup() {
   validate_scene();
   neighbors_ = std::make_unique<NeighborList>(settings_.skin, settings_.contact.history_size(system_.materials()));
   neighbors_->build(system_, walls_);
+  // F(0) for the first half kick. The laws advance their per-contact history by one step as they
+  // evaluate (tangential spring += v_t dt, Burger's dashpots), which belongs to the first step,
+  // not to t = 0: evaluate on the history, then put the t = 0 history back.
+  const std::vector<real> history = neighbors_->history();
+  std::vector<std::vector<real>> wall_history(neighbors_->n_walls());
+  for (std::size_t w = 0; w < wall_history.size(); ++w) wall_history[w] = neighbors_->wall_history(w);
   compute_forces(0);
+  neighbors_->history() = history;
+  for (std::size_t w = 0; w < wall_history.size(); ++w) neighbors_->wall_history(w) = wall_history[w];
   ready_ = true;
 }
 
