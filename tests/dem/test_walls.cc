@@ -58,6 +58,13 @@ TEST(UnitWalls, ConeInnerSurface) {
   EXPECT_NEAR(c->normal.dot(Vec3(-1, 0, 1).normalized()), 1, 1e-12);
   EXPECT_NEAR(c->point.x(), c->point.z(), 1e-12) << "contact point on the cone";
   EXPECT_FALSE(w.contact(Vec3(0.2, 0, 2), r));
+  // Thin shell: a sphere just outside (s = 2, rho = 2.5: 0.3536 beyond the wall) is pushed
+  // outwards with the same overlap; one far outside does not touch it.
+  const auto outside = w.contact(Vec3(2.5, 0, 2), r);
+  ASSERT_TRUE(outside);
+  EXPECT_NEAR(outside->overlap, r - 0.5 * std::sin(a), 1e-12);
+  EXPECT_NEAR(outside->normal.dot(Vec3(1, 0, -1).normalized()), 1, 1e-12);
+  EXPECT_FALSE(w.contact(Vec3(3.5, 0, 2), r));
 }
 
 TEST(UnitWalls, SinusoidalMotionVelocityIsTheDerivative) {

@@ -64,10 +64,14 @@ std::optional<WallContact> cone_contact(const ConeGeometry& g, const Vec3& x, re
   const real distance = rho * c - s * sn;  // > 0 beyond the wall
   const real along = s * c + rho * sn;     // foot point, distance from the apex
   if (along < g.axial_min / c || along > g.axial_max / c) return std::nullopt;
-  const real overlap = r + distance;
+  // A funnel is a thin shell: a grain touches it from the inside or, once outside (fallen past
+  // the outlet, thrown sideways), from the outside, and is pushed away from the shell either way.
+  // (Treating it as solid outwards would shoot an outside grain back in through the wall.)
+  const real overlap = r - std::abs(distance);
   if (overlap <= -margin) return std::nullopt;
   const Vec3 inward = sn * g.axis - c * e;
-  return WallContact{inward, overlap, g.apex + along * (c * g.axis + sn * e)};
+  return WallContact{distance <= 0 ? inward : Vec3(-inward), overlap,
+                     g.apex + along * (c * g.axis + sn * e)};
 }
 
 void check_unit(const std::string& wall, const char* what, const Vec3& v) {

@@ -29,7 +29,7 @@ struct CylinderGeometry {  ///< particles inside
   real radius = 1;             ///< [m]
   real axial_min = -1e30, axial_max = 1e30;  ///< extent along the axis from `point` [m]
 };
-struct ConeGeometry {  ///< particles inside (a funnel: axis points to the wide end)
+struct ConeGeometry {  ///< a thin conical shell (a funnel: axis points to the wide end); grains touch it from either side
   Vec3 apex = Vec3::Zero();
   Vec3 axis = Vec3::UnitZ();
   real half_angle = 0.5;               ///< [rad]
