@@ -2,7 +2,7 @@
 //   conduction_bench network N      random-conductance 3D lattice of N^3 nodes (N = 70: ~1.0e6
 //                                   contacts) between bus bars, solved with CG + incomplete Cholesky
 //   mpirun -np P conduction_bench fe N   FE conduction on an N^3 Q1 mesh ((N+1)^3 unknowns;
-//                                   N = 125: 2.0e6), two-phase voxel conductivity, AMG + CG
+//                                   N = 128: 2.1e6), two-phase voxel conductivity, AMG + CG
 // Prints wall times of the solve phases and the peak resident memory (VmHWM) per unknown.
 #include <deal.II/base/mpi.h>
 
@@ -39,7 +39,7 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 int main(int argc, char** argv) {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const std::string mode = argc > 1 ? argv[1] : "network";
-  const int n = argc > 2 ? std::atoi(argv[2]) : (mode == "fe" ? 125 : 70);
+  const int n = argc > 2 ? std::atoi(argv[2]) : (mode == "fe" ? 128 : 70);
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   if (mode == "network") {
     auto t0 = std::chrono::steady_clock::now();
@@ -78,7 +78,16 @@ int main(int argc, char** argv) {
   fem::conduction::VoxelConductivity conductivity(dealii::Point<3>(1, 1, 1),
                                                   {{unsigned(n), unsigned(n), unsigned(n)}}, sigma);
   fem::conduction::ConductionParameters p;
-  p.n_cells = {{unsigned(n), unsigned(n), unsigned(n)}};
+  // Few coarse cells, refined globally to n per direction: every coarse cell is a p4est tree and
+  // the coarse mesh is replicated on each rank, so n^3 coarse cells made grid creation 90 % of
+  // the run (and 2 ranks slower than 1).
+  unsigned coarse = unsigned(n), levels = 0;
+  while (coarse % 2 == 0 && coarse > 4) {
+    coarse /= 2;
+    ++levels;
+  }
+  p.n_cells = {{coarse, coarse, coarse}};
+  p.n_global_refinements = levels;
   p.conductivity_at_cell_centres = true;
   p.solver_tolerance = 1e-8;
   p.max_iterations = 10000;

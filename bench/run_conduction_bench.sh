@@ -9,5 +9,5 @@ BUILD=${BUILD:-$ROOT/build}
 cmake --build "$BUILD" --target conduction_bench
 BIN=$BUILD/bench/conduction_bench
 "$BIN" network 70
-OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 1 "$BIN" fe 125
-OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 2 "$BIN" fe 125
+OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 1 "$BIN" fe 128
+OMP_NUM_THREADS=1 mpirun --allow-run-as-root -np 2 "$BIN" fe 128
