@@ -8,3 +8,8 @@ target_compile_options(dem_throughput PRIVATE -Wall -Wextra)
 # ranks, peak memory per unknown (bench/run_conduction_bench.sh).
 add_executable(conduction_bench conduction_bench.cc)
 target_link_libraries(conduction_bench PRIVATE coupling fem)
+
+# Convergence sweep of the simple cubic array unit cell, FE vs Holm and the contact network
+# (minutes; a study, not a test: results in docs/conduction.md section 6.4).
+add_executable(sc_array_sweep sc_array_sweep.cc)
+target_link_libraries(sc_array_sweep PRIVATE fem)

@@ -60,9 +60,6 @@ target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFER
 # FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
 # resistor-network / constriction side of the coupling.
 anode_test_executable(fem_tests SOURCES fem/test_conduction.cc LIBRARIES fem)
-# Verification driver of the simple cubic array (minutes; results in docs/conduction.md).
-add_executable(sc_array_sweep fem/sc_array_sweep.cc)
-target_link_libraries(sc_array_sweep PRIVATE fem)
 anode_test_executable(coupling_tests SOURCES coupling/test_network.cc coupling/test_contact_network.cc coupling/test_fields.cc LIBRARIES coupling)
 
 # Analytic material models and their fits (Burger's model, Ceres).

@@ -242,7 +242,7 @@ TEST(UnitVoxelConductivity, LooksUpTheVoxelHoldingThePoint) {
 // fem::conduction::solve_sphere_contact_cell (one octant of the unit cell, disc electrode of
 // radius a on the contact plane, mesh refined around the rim). Holm's asymptote: the cell
 // resistance (one grain, one contact) tends to rho / (2 a), sigma_eff / sigma to a / R. The
-// remainder is the grain's bulk path beta rho / R; the sweep (tests/fem/sc_array_sweep.cc,
+// remainder is the grain's bulk path beta rho / R; the sweep (bench/sc_array_sweep.cc,
 // docs/conduction.md 6.4) gives beta = 0.22-0.53 for a/R = 0.02-0.2, used as beta = 0.3.
 #include "fem/conduction/sphere_contact_cell.h"
 

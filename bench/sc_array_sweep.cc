@@ -1,7 +1,7 @@
 // Verification driver (not a unit test: minutes, not seconds): the simple cubic array of grains
 // with contact radius a, FE unit cell vs the Holm asymptote and the contact network, for a/R
 // from 0.02 to 0.2, with mesh refinement levels to show convergence. Results: docs/conduction.md.
-//   SWEEP_BASE=4 SWEEP_SURFACE=2 build-x/tests/sc_array_sweep [rim_levels...]
+//   SWEEP_BASE=4 SWEEP_SURFACE=2 build/bench/sc_array_sweep [rim_levels...]
 #include <deal.II/base/mpi.h>
 
 #include <cstdio>
