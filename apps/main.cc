@@ -116,9 +116,9 @@ int main(int argc, char** argv) {
       return command->run(prm, context);
     } catch (const dem::InputError& e) {
       // The scene built from the file is invalid: say which file it came from.
-      const std::string from = context.parameter_file.empty()
-                                   ? std::string("embedded defaults")
-                                   : context.parameter_file;
+      std::string from = context.parameter_file.empty() ? std::string("embedded defaults")
+                                                        : context.parameter_file;
+      if (!overrides.empty()) from += " with " + std::to_string(overrides.size()) + " command-line override(s)";
       throw dem::InputError(from + ": " + e.what());
     }
   } catch (const dem::InputError& e) {

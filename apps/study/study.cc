@@ -298,8 +298,10 @@ LevelAnalysis analyse_level(const dem::Simulation& sim, const AnalysisSettings& 
   rn.solve(1.0);
   if (!(rn.total_current() > 0))
     throw dem::InputError(dem::cat("no percolating path of touching grains between the plunger "
-                                   "and the floor at ", level_mpa,
-                                   " MPa: nothing written (check the sample mass and the stress)"));
+                                   "and the floor at ", level_mpa, " MPa (plunger at z = ", bed_height * 1e3,
+                                   " mm, highest grain top at z = ", dem::highest_sphere_top(sim.system()) * 1e3,
+                                   " mm, ", net.contacts.size(), " conducting contacts): nothing written "
+                                   "(check the sample mass, the stress and, for a re-analysis, the Cell size)"));
   std::size_t grain_contacts = 0;
   double radius_sum = 0;
   for (const auto& c : net.contacts)

@@ -104,6 +104,14 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
     EXPECT_NE(r.err.find("reanalyse_state"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(root / "bad"));
   }
+  // The same bed in a cell 10 mm taller: the saved plunger displacement now leaves the plunger
+  // 10 mm above the bed, more than a -4+8 grain (sieve opening 4.76 mm) is long, so no path of touching grains
+  // joins the electrodes. The analysis must say so and write nothing.
+  const Result open = anode("study --quiet --out " + (root / "open").string() + small_bed(1) + state +
+                            " --set Cell/height_mm=70");
+  EXPECT_EQ(open.code, 2) << open.err;
+  EXPECT_NE(open.err.find("no percolating path"), std::string::npos) << open.err;
+  EXPECT_FALSE(fs::exists(root / "open"));
   fs::remove_all(root);
 }
 
