@@ -73,6 +73,14 @@ void declare(ParameterHandler& prm) {
   declare_int(prm, "layers", 8, 1, 10000, "Number of layers above the floor.");
   declare_real(prm, "height_cell_mm", 0, 0, 1e3,
                "Cell size of the top-surface height measurement [mm]; 0 = mean grain diameter.");
+  declare_choice(prm, "top_plane", "mean", "mean|percentile",
+                 "Top plane of the bed for the VBD (dem/analysis/bed.h): mean = the mean of the "
+                 "surface height map (cells of height_cell_mm; also its volume-equivalent plane); "
+                 "percentile = the top_percentile-th percentile of the cell heights (0 = the "
+                 "lowest occupied cell). summary.csv gives the mean, 10th percentile and minimum "
+                 "beside the chosen one.");
+  declare_real(prm, "top_percentile", 10, 0, 100,
+               "With top_plane = percentile: the percentile of the cell heights [%].");
   declare_real(prm, "history_interval_s", 0.01, 1e-6, 1e3, "Interval of history.csv rows [s].");
   prm.leave_subsection();
   declare_contact(prm);
@@ -122,6 +130,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   analysis.layer_thickness = 1e-3 * prm.get_double("layer_thickness_mm");
   analysis.n_layers = int(prm.get_integer("layers"));
   analysis.height_cell_size = 1e-3 * prm.get_double("height_cell_mm");
+  analysis.top_plane = dem::analysis::TopPlane::parse(prm.get("top_plane"), prm.get_double("top_percentile"));
   const double history_interval = prm.get_double("history_interval_s");
   prm.leave_subsection();
   double unused_duration = 0;
@@ -205,10 +214,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::size_t phase = 0;
   auto record = [&] {
     const auto h = dem::analysis::measure_bed_height(system, region, cell);
+    const double hb = dem::analysis::top_plane_height(h, analysis.top_plane);
     const double m = dem::analysis::bed_mass(system, region);
     history.add_row({sim.time(), double(phase), double(system.n_clumps()), system.kinetic_energy(),
-                     h.mean_top_height * 1e3,
-                     h.mean_top_height > 0 ? 1e-3 * m / (region.area() * h.mean_top_height) : 0,
+                     hb * 1e3, hb > 0 ? 1e-3 * m / (region.area() * hb) : 0,
                      h.max_height * 1e3, sim.walls()[0].displacement().z() * 1e3});
   };
 
@@ -288,7 +297,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const dem::analysis::BedReport report =
       dem::analysis::analyse_bed(sim, region, feeder.inserted_classes(), sample.class_names, analysis);
   const auto bed_files = dem::analysis::write_bed_report(report, sim, feeder.inserted_classes(), dir.path());
-  const double h = report.height.mean_top_height;
+  const double h = report.bed_height;
   const double vbd = report.bulk_density;
   // Inter-particle porosity: 1 - solid volume (mass / apparent density per grain) / bed volume.
   double solid = 0;
@@ -314,15 +323,23 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                              "vbd_g_cm3", "vbd_max_height_g_cm3", "interparticle_porosity",
                              "mean_coordination", "simulated_time_s", "time_step_s", "steps",
                              "wall_time_s", "threads", "solid_fraction_whole",
-                             "solid_fraction_inner", "inner_diameter_mm", "diameter_scale"});
+                             "solid_fraction_inner", "inner_diameter_mm", "diameter_scale",
+                             "bed_height_mean_mm", "bed_height_p10_mm", "bed_height_min_mm",
+                             "vbd_mean_plane_g_cm3", "vbd_p10_plane_g_cm3", "vbd_min_plane_g_cm3"});
+  // The three top planes side by side (the chosen one is bed_height_mm / vbd_g_cm3).
+  const double h_mean = report.height.mean_top_height, h_p10 = report.height.percentile(10),
+               h_min = report.height.min_cell_height;
+  auto vbd_at = [&](double hh) { return hh > 0 ? 1e-3 * report.mass / (region.area() * hh) : 0.0; };
   summary.add_row({report.mass * 1e3, double(system.n_clumps()), double(system.n_spheres()), h * 1e3,
                    report.height.max_height * 1e3, vbd * 1e-3, report.bulk_density_max * 1e-3,
                    porosity, report.contacts.mean_coordination, sim.time(), dt,
                    double(sim.step_count()), wall_total, double(dem::io::thread_count()),
-                   phi_whole, phi_inner, inner_diameter * 1e3, sample.diameter_scale});
+                   phi_whole, phi_inner, inner_diameter * 1e3, sample.diameter_scale,
+                   h_mean * 1e3, h_p10 * 1e3, h_min * 1e3, vbd_at(h_mean), vbd_at(h_p10), vbd_at(h_min)});
   summary.write(dir.file("summary.csv"),
                 {"anode vbd: " + sample.population.recipe +
-                 ", VBD = mass / (cylinder area x mean top-surface height)"});
+                 ", VBD = mass / (cylinder area x bed height), bed height = top plane '" +
+                 analysis.top_plane.describe() + "' of the top-surface height map"});
   history.write(dir.file("history.csv"),
                 {"phase: 0 feed, 1 settle, 2 vibrate, 3 settle after vibration"});
   dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
@@ -333,6 +350,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     dir.add_output(f);
   for (const auto& f : bed_files) dir.add_output(f);
   dir.record("bed_height_mm", h * 1e3);
+  dir.record("top_plane", analysis.top_plane.describe());
   dir.record("vbd_g_cm3", vbd * 1e-3);
   dir.record("interparticle_porosity", porosity);
   dir.record("solid_fraction_whole", phi_whole);
@@ -346,7 +364,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
             << report.mass * 1e3 << " g, " << system.n_clumps() << " grains ("
             << system.n_spheres() << " spheres), " << cycles << " cycles at " << frequency
             << " Hz / " << amplitude * 1e3 << " mm\n  bed height " << h * 1e3
-            << " mm (mean top surface; max " << report.height.max_height * 1e3 << " mm), VBD "
+            << " mm (top plane " << analysis.top_plane.describe() << "; mean surface " << h_mean * 1e3
+            << ", 10th percentile " << h_p10 * 1e3 << ", min " << h_min * 1e3 << ", max "
+            << report.height.max_height * 1e3 << " mm), VBD "
             << vbd * 1e-3 << " g/cm3, inter-particle porosity " << porosity
             << ", mean coordination " << report.contacts.mean_coordination << "\n  "
             << sim.step_count() << " steps of " << dt << " s, simulated " << sim.time()

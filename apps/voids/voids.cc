@@ -46,6 +46,11 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "bed_height_mm", 0, 0, 1e5,
                "Height of the top plane above the floor [mm]: filling spheres stay below it. 0 = "
                "bed_height_mm of the summary.csv beside an HDF5 state (the VBD height measurement).");
+  declare_choice(prm, "top_plane_column", "bed_height_mm",
+                 "bed_height_mm|bed_height_mean_mm|bed_height_p10_mm|bed_height_min_mm",
+                 "With bed_height_mm = 0: the column of that summary.csv that gives the top plane: "
+                 "bed_height_mm (the VBD run's chosen plane), or the mean, 10th percentile or "
+                 "minimum of its surface height map (docs/validation/packing.md, Bed analyses).");
   declare_text(prm, "skeleton_fraction", "-4+8", "Sieve fraction of the packing (for the recipe).");
   declare_real(prm, "skeleton_mass_g", 0, 0, 1e6,
                "Mass of the packing [g]; 0 = the sum of the body masses of an HDF5 state (a CSV "
@@ -90,7 +95,7 @@ struct Packing {
   double bed_height = 0;   ///< from summary.csv [m], 0 if none
 };
 
-Packing read_packing(const fs::path& path) {
+Packing read_packing(const fs::path& path, const std::string& height_column) {
   Packing p;
   if (!fs::exists(path)) throw dem::InputError("Packing/file: '" + path.string() + "' does not exist");
   const std::string ext = path.extension().string();
@@ -118,7 +123,10 @@ Packing read_packing(const fs::path& path) {
     if (fs::exists(summary)) {
       const dem::io::CsvFile csv(summary);
       if (csv.n_rows() > 0) {
-        if (const auto c = csv.find_column("bed_height_mm")) p.bed_height = 1e-3 * csv.number(0, *c);
+        if (const auto c = csv.find_column(height_column)) p.bed_height = 1e-3 * csv.number(0, *c);
+        else if (height_column != "bed_height_mm")
+          throw dem::InputError(summary.string() + ": no column '" + height_column +
+                                "' (Packing/top_plane_column; written by anode vbd since session 5)");
       }
     }
   } else if (ext == ".csv") {
@@ -148,6 +156,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.enter_subsection("Packing");
   const fs::path file = prm.get("file");
   double bed_height = 1e-3 * prm.get_double("bed_height_mm");
+  const std::string height_column = prm.get("top_plane_column");
   const std::string skeleton_name = prm.get("skeleton_fraction");
   double skeleton_mass = 1e-3 * prm.get_double("skeleton_mass_g");
   prm.leave_subsection();
@@ -165,7 +174,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (std::adjacent_find(radii.begin(), radii.end()) != radii.end())
     throw dem::InputError("Filling/radii_mm: a radius is listed twice");
 
-  const Packing packing = read_packing(file);
+  const Packing packing = read_packing(file, height_column);
+  const bool prm_bed_height_given = bed_height > 0;
   if (bed_height == 0) bed_height = packing.bed_height;
   if (!(bed_height > 0))
     throw dem::InputError("Packing/bed_height_mm = 0 and no summary.csv with bed_height_mm beside '" +
@@ -221,6 +231,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.record("packing_spheres", packing.spheres.size());
   dir.record("skeleton_mass_g", skeleton_mass * 1e3);
   dir.record("top_plane_height_mm", bed_height * 1e3);
+  dir.record("top_plane", prm_bed_height_given ? std::string("Packing/bed_height_mm") : "summary.csv " + height_column);
   dir.record("floor_z_mm", packing.floor_z * 1e3);
 
   dir.start_phase("track");

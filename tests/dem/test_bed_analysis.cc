@@ -98,6 +98,29 @@ TEST(VerificationBedAnalysis, PartialTopLayerRaisesTheMeanSurfaceProportionally)
   EXPECT_EQ(h.cells, std::size_t(n * n));
   EXPECT_NEAR(h.mean_top_height, n * d + 0.4 * d, 1e-12);
   EXPECT_NEAR(h.max_height, (n + 1) * d, 1e-12);
+  // Top planes of the same map: 15 cells at n d, 10 at (n+1) d (sorted). The lowest cell, a low
+  // percentile and the median see the full lattice (n d); the 60th percentile (rank 14.4 of
+  // 0..24) lies 0.4 of the way from the 15th to the 16th cell; the 100th is the highest cell.
+  ASSERT_EQ(h.cell_heights.size(), std::size_t(n * n));
+  using analysis::TopPlane;
+  EXPECT_NEAR(h.percentile(0), n * d, 1e-12);
+  EXPECT_NEAR(analysis::top_plane_height(h, TopPlane::parse("percentile", 10)), n * d, 1e-12);
+  EXPECT_NEAR(h.percentile(50), n * d, 1e-12);
+  EXPECT_NEAR(h.percentile(60), n * d + 0.4 * d, 1e-12);
+  EXPECT_NEAR(h.percentile(100), (n + 1) * d, 1e-12);
+  EXPECT_NEAR(analysis::top_plane_height(h, TopPlane::parse("mean", 10)), h.mean_top_height, 0);
+  // The mean plane is the volume-equivalent plane of the map: the map's volume above it equals
+  // the empty volume below it.
+  real above = 0, below = 0;
+  for (const real c : h.cell_heights) (c > h.mean_top_height ? above : below) += std::abs(c - h.mean_top_height);
+  EXPECT_NEAR(above, below, 1e-15);
+  // The bulk density with the lowest cell as top plane is the full lattice's pi/6 x rho over n d
+  // plus the extra mass of the 10 spheres.
+  const real mass = analysis::bed_mass(*sc.system, region);
+  EXPECT_NEAR(mass / (region.area() * h.percentile(0)) / 1500, pi / 6 * (n * n * n + 10) / (n * n * n), 1e-12);
+  EXPECT_THROW(h.percentile(101), InputError);
+  EXPECT_THROW(TopPlane::parse("lowest", 10), InputError);
+  EXPECT_THROW(TopPlane::parse("percentile", -1), InputError);
 }
 
 TEST(VerificationBedAnalysis, CylinderRegionCountsOnlyGrainsInside) {

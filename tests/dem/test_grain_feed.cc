@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 
+#include "dem/particles/clump_library.h"
 #include "dem/particles/clump_shapes.h"
+#include "dem/particles/recipe.h"
 #include "dem/scenes/grain_feed.h"
 #include "scene_helpers.h"
 
@@ -106,9 +109,67 @@ TEST(VerificationGrainFeed, RainFillsTheSlotWithoutOverlapAndBeatsTheLattice) {
         EXPECT_GE((s.position[i] - s.position[j]).norm(), s.radius[i] + s.radius[j] - 1e-12) << i << " " << j;
       }
   }
-  // The next call into the same (occupied) slot would overlap: a fresh slot above takes more.
+  // A second call into the same, occupied slot tests the free space against the grains already
+  // there: whatever it adds overlaps nothing (the slot is nearly full, so few or none fit).
+  const std::size_t before = sc.system->n_spheres();
+  feeder.insert_rain(*sc.system, z0, z1, 300);
+  for (std::size_t i = before; i < s.size(); ++i)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (s.clump[i] != s.clump[j]) {
+        EXPECT_GE((s.position[i] - s.position[j]).norm(), s.radius[i] + s.radius[j] - 1e-12) << i << " " << j;
+      }
+  // A fresh slot above takes more.
   EXPECT_GT(feeder.insert_rain(*sc.system, z1, z1 + 0.01, 300), 0u);
   EXPECT_THROW(feeder.insert_rain(*sc.system, z1, z1, 300), InputError);
+}
+
+// The VBD skeleton's feed with the 30-sphere coke library (meshes/coke/-4+8): 10 g of -4+8
+// rained into the 37 mm cylinder's release slot (40-90 mm, the vbd defaults) goes in one release;
+// no member sphere of one grain overlaps a member of another, every member lies inside the
+// cylinder wall and the slot, and the released mass equals the recipe mass within 1 %.
+TEST(VerificationGrainFeed, CokeSkeletonRainsInOneReleaseWithoutOverlapAndWithTheRecipeMass) {
+  const std::filesystem::path reference = ANODE_REFERENCE_DIR;
+  const std::filesystem::path shapes = reference.parent_path().parent_path() / "meshes" / "coke" / "-4+8";
+  if (!std::filesystem::exists(shapes / "clumps.csv")) GTEST_SKIP() << "no coke library at " << shapes;
+  const ClumpLibrary lib = read_clump_library(shapes);
+  ASSERT_GE(lib.shapes.size(), 60u);
+  const std::vector<ClumpTemplate> library = lib.templates();
+  ASSERT_GE(library[0].members.size(), 30u);
+  const GrainCatalogue catalogue = read_grain_catalogue(reference);
+  PopulationOptions o;
+  o.sample_mass = 0.010;
+  o.seed = 1;
+  o.shapes.n_shapes = std::uint32_t(library.size());
+  const Population pop = generate_population(mono_fraction_recipe("-4+8"), catalogue, o);
+  test::Scene sc;
+  Material m;
+  m.name = "-4+8";
+  m.density = pop.fractions[0].apparent_density;
+  sc.materials.add(m);
+  sc.finalize();
+  std::vector<GrainSpec> grains;
+  for (const auto& b : pop.bodies) grains.push_back({b.shape_index, b.diameter, 0, 0});
+  FeedArea area;
+  area.radius = 0.0185;
+  GrainFeeder feeder(library, grains, area, 1);
+  const real z0 = 0.040, z1 = 0.090;
+  EXPECT_EQ(feeder.insert_rain(*sc.system, z0, z1, 300), grains.size());
+  ASSERT_TRUE(feeder.done());
+  EXPECT_NEAR(sc.system->total_mass(), 0.010, 0.01 * 0.010);
+  EXPECT_NEAR(sc.system->total_mass(), pop.total_mass(), 1e-9 * pop.total_mass());
+  const auto& s = sc.system->spheres;
+  std::size_t overlaps = 0, outside = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (std::hypot(s.position[i].x(), s.position[i].y()) + s.radius[i] > area.radius * (1 + 1e-12) ||
+        s.position[i].z() - s.radius[i] < z0 - 1e-12 || s.position[i].z() + s.radius[i] > z1 + 1e-12)
+      ++outside;
+    for (std::size_t j = i + 1; j < s.size(); ++j)
+      if (s.clump[i] != s.clump[j] &&
+          (s.position[i] - s.position[j]).norm() < s.radius[i] + s.radius[j] - 1e-12)
+        ++overlaps;
+  }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(overlaps, 0u);
 }
 
 TEST(UnitGrainFeed, BadInputIsRejected) {

@@ -129,6 +129,7 @@ BedHeight measure_bed_height(const ParticleSystem& system, const BedRegion& regi
     if (!inside[k] || top[k] == lowest) continue;
     ++h.cells;
     sum += top[k];
+    h.cell_heights.push_back(top[k]);
     h.min_cell_height = std::min(h.min_cell_height, top[k]);
     h.max_cell_height = std::max(h.max_cell_height, top[k]);
   }
@@ -136,8 +137,38 @@ BedHeight measure_bed_height(const ParticleSystem& system, const BedRegion& regi
     h.min_cell_height = 0;
     return h;
   }
+  std::sort(h.cell_heights.begin(), h.cell_heights.end());
   h.mean_top_height = sum / real(h.cells);
   return h;
+}
+
+real BedHeight::percentile(real p) const {
+  if (!(p >= 0 && p <= 100)) throw InputError(cat("bed height: percentile ", p, " must lie in [0, 100]"));
+  if (cell_heights.empty()) return 0;
+  const real rank = p / 100 * real(cell_heights.size() - 1);
+  const std::size_t lo = std::size_t(std::floor(rank));
+  const std::size_t hi = std::min(cell_heights.size() - 1, lo + 1);
+  const real f = rank - real(lo);
+  return (1 - f) * cell_heights[lo] + f * cell_heights[hi];
+}
+
+TopPlane TopPlane::parse(const std::string& name, real percentile) {
+  TopPlane t;
+  if (name == "mean") t.kind = Kind::mean;
+  else if (name == "percentile") t.kind = Kind::percentile;
+  else throw InputError(cat("top plane '", name, "': expected mean or percentile"));
+  if (!(percentile >= 0 && percentile <= 100))
+    throw InputError(cat("top plane: percentile ", percentile, " must lie in [0, 100]"));
+  t.percentile = percentile;
+  return t;
+}
+
+std::string TopPlane::describe() const {
+  return kind == Kind::mean ? std::string("mean") : cat("percentile ", percentile);
+}
+
+real top_plane_height(const BedHeight& height, const TopPlane& plane) {
+  return plane.kind == TopPlane::Kind::mean ? height.mean_top_height : height.percentile(plane.percentile);
 }
 
 real bed_mass(const ParticleSystem& system, const BedRegion& region) {
@@ -336,14 +367,16 @@ BedReport analyse_bed(const Simulation& sim, const BedRegion& region,
     cell = info.empty() ? 1e-3 : sum / real(info.size());
   }
   r.height = measure_bed_height(system, region, cell);
+  r.top_plane = settings.top_plane;
+  r.bed_height = top_plane_height(r.height, r.top_plane);
   r.mass = bed_mass(system, region);
-  if (r.height.mean_top_height > 0) r.bulk_density = r.mass / (region.area() * r.height.mean_top_height);
+  if (r.bed_height > 0) r.bulk_density = r.mass / (region.area() * r.bed_height);
   if (r.height.max_height > 0) r.bulk_density_max = r.mass / (region.area() * r.height.max_height);
   r.layers = layer_solid_fraction(system, region, settings.layer_thickness, settings.n_layers,
                                   settings.layer_columns);
   const auto contacts = sim.contacts();
   r.contacts = contact_statistics(system, contacts, body_class, int(class_names.size()),
-                                  region.area() * r.height.mean_top_height);
+                                  region.area() * r.bed_height);
   // Contacts per layer (body contacts, located at the mean point of their sphere contacts).
   const std::vector<index_t> body = body_of_sphere(system);
   std::vector<std::pair<std::uint64_t, Vec3>> points;
@@ -383,15 +416,17 @@ std::vector<std::string> write_bed_report(const BedReport& r, const Simulation& 
                     "bulk_density_g_cm3", "bulk_density_max_height_g_cm3", "bodies",
                     "sphere_contacts", "body_contacts", "wall_contacts", "mean_coordination",
                     "mean_coordination_with_walls", "rattler_fraction", "mean_contact_radius_mm",
-                    "contact_density_per_mm3"});
-    t.add_row({r.mass * 1e3, r.region.area() * 1e6, r.height.mean_top_height * 1e3,
+                    "contact_density_per_mm3", "mean_top_height_mm", "min_cell_height_mm"});
+    t.add_row({r.mass * 1e3, r.region.area() * 1e6, r.bed_height * 1e3,
                r.height.max_height * 1e3, real(r.height.cells), r.bulk_density * 1e-3,
                r.bulk_density_max * 1e-3, real(st.bodies), real(st.sphere_contacts),
                real(st.body_contacts), real(st.wall_contacts), st.mean_coordination,
                st.mean_coordination_with_walls, st.rattler_fraction,
-               st.mean_contact_radius * 1e3, st.contact_density * 1e-9});
+               st.mean_contact_radius * 1e3, st.contact_density * 1e-9,
+               r.height.mean_top_height * 1e3, r.height.min_cell_height * 1e3});
     t.write(directory / (prefix + "_summary.csv"),
-            {"bed analysis: height = mean top-surface height (see docs/validation/packing.md)"});
+            {"bed analysis: bed height = top plane '" + r.top_plane.describe() +
+             "' of the top-surface height map (see docs/validation/packing.md)"});
     files.push_back(prefix + "_summary.csv");
   }
   {

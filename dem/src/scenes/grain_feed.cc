@@ -93,6 +93,18 @@ std::size_t GrainFeeder::insert_rain(ParticleSystem& system, real z_bottom, real
   std::vector<Vec3> trial;
   std::size_t n = 0;
   const bool disc = area_.shape == FeedArea::Shape::disc;
+  // Spheres already in the system that reach into the slot: a trial must not overlap them
+  // either (a real free-space test, so the slot need not be empty).
+  std::vector<Vec3> present_centre;
+  std::vector<real> present_radius;
+  {
+    const auto& s = system.spheres;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.position[i].z() + s.radius[i] > z_bottom && s.position[i].z() - s.radius[i] < z_top) {
+        present_centre.push_back(s.position[i]);
+        present_radius.push_back(s.radius[i]);
+      }
+  }
   while (!done()) {
     const ClumpTemplate& t = scaled_[next_];
     const real b = t.bounding_radius;
@@ -130,6 +142,14 @@ std::size_t GrainFeeder::insert_rain(ParticleSystem& system, real z_bottom, real
         } else {
           ok = std::abs(c.x() - area_.centre_x) + rad <= area_.half_x &&
                std::abs(c.y() - area_.centre_y) + rad <= area_.half_y;
+        }
+      }
+      for (std::size_t i = 0; i < present_centre.size() && ok; ++i) {
+        const real reach = present_radius[i] + b;
+        if ((present_centre[i] - x).squaredNorm() >= reach * reach) continue;
+        for (std::size_t k = 0; k < t.members.size() && ok; ++k) {
+          const real s = present_radius[i] + t.members[k].radius;
+          ok = (present_centre[i] - (x + trial[k])).squaredNorm() >= s * s;
         }
       }
       for (std::size_t g = 0; g < placed_bound.size() && ok; ++g) {

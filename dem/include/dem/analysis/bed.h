@@ -42,13 +42,34 @@ std::vector<index_t> body_of_sphere(const ParticleSystem& system);
 /// occupied cells, minus floor_z. On a simple cubic lattice of n layers with a cell per column
 /// it is n d exactly, and a top layer filled to a fraction f adds f d.
 struct BedHeight {
-  real mean_top_height = 0;  ///< the bed height used for the bulk density [m]
+  real mean_top_height = 0;  ///< mean of the cell heights (the default top plane) [m]
   real max_height = 0;       ///< highest sphere top above the floor (an upper envelope) [m]
   real min_cell_height = 0, max_cell_height = 0;  ///< spread of the cell heights [m]
   std::size_t cells = 0;     ///< occupied cells
+  std::vector<real> cell_heights;  ///< height of every occupied cell, ascending [m]
+  /// The p-th percentile (0 <= p <= 100) of the cell heights: linear interpolation between the
+  /// order statistics at rank p/100 (cells - 1); p = 0 is the lowest cell, p = 100 the highest.
+  /// 0 if no cell is occupied; throws InputError for p outside [0, 100].
+  real percentile(real p) const;
 };
 BedHeight measure_bed_height(const ParticleSystem& system, const BedRegion& region,
                              real cell_size);
+
+/// Which plane of the surface height map is the top of the bed (the bed height of the VBD).
+/// mean: the mean cell height; it is also the volume-equivalent plane of the height map (the
+/// volume of the map above it equals the empty volume below it, as a straightedge levelling the
+/// surface would leave it). percentile: a low percentile of the cell heights (0 = the lowest
+/// occupied cell), a plane below most of the rough top layer, so that the pockets between the
+/// top grains are not counted as bed.
+struct TopPlane {
+  enum class Kind { mean, percentile };
+  Kind kind = Kind::mean;
+  real percentile = 10;  ///< with kind = percentile, 0 ... 100
+  static TopPlane parse(const std::string& name, real percentile);  ///< "mean" | "percentile"
+  std::string describe() const;  ///< "mean" or "percentile 10"
+};
+/// The height of the chosen plane above the floor [m].
+real top_plane_height(const BedHeight& height, const TopPlane& plane);
 
 /// Mass [kg] of the bodies whose centre of mass lies inside the region's cross-section
 /// (grains spilled outside do not count). Real masses: the density scale is divided out.
@@ -104,8 +125,10 @@ ContactStatistics contact_statistics(const ParticleSystem& system,
 struct BedReport {
   BedRegion region;
   BedHeight height;
+  TopPlane top_plane;             ///< the definition used for bed_height
+  real bed_height = 0;            ///< top_plane_height(height, top_plane) [m]
   real mass = 0;                  ///< [kg] (real masses)
-  real bulk_density = 0;          ///< mass / (area x mean_top_height) [kg/m^3]
+  real bulk_density = 0;          ///< mass / (area x bed_height) [kg/m^3]
   real bulk_density_max = 0;      ///< mass / (area x max_height) [kg/m^3] (lower bound)
   std::vector<Layer> layers;
   ContactStatistics contacts;
@@ -113,6 +136,7 @@ struct BedReport {
 };
 struct BedAnalysisSettings {
   real height_cell_size = 0;      ///< [m]; 0 = the mean body diameter (volume-equivalent)
+  TopPlane top_plane;             ///< the bed height used for bulk density and contact density
   real layer_thickness = 3e-3;    ///< [m] (thesis 9.6.2: 8 layers of 3 mm)
   int n_layers = 8;
   int layer_columns = 24;

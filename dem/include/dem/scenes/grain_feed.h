@@ -53,8 +53,8 @@ class GrainFeeder {
   /// Rain insertion into the slot z in [z_bottom, z_top] of the feed area: the next grains are
   /// placed one by one at a uniformly random position (every member sphere inside the disc or
   /// rectangle and inside the slot) with a uniformly random orientation; a trial is rejected
-  /// if one of its member spheres overlaps a member sphere of a grain placed by this call (the
-  /// caller releases into an empty slot: nothing of the system reaches above z_bottom). Up to
+  /// if one of its member spheres overlaps a member sphere of a grain placed by this call or a
+  /// sphere already in the system (a free-space test: the slot need not be empty). Up to
   /// `max_tries` trials per grain; the call stops at the first grain that does not fit and
   /// returns the number inserted. Unlike insert_layer, elongated grains are not spaced by the
   /// largest bounding sphere, so a slot takes many more of them.
