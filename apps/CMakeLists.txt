@@ -3,6 +3,7 @@ add_library(anode_app_common STATIC
   common/parameters.cc
   common/scene_parameters.cc
   common/grain_sample.cc
+  common/mixture_parameters.cc
 )
 target_include_directories(anode_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Default reference tables: the copy of the thesis data shipped in data/reference.
@@ -25,6 +26,8 @@ add_executable(anode
   study/study.cc
   shapes/shapes.cc
   voids/voids.cc
+  compact/compact.cc
+  penetrate/penetrate.cc
   ${ANODE_SANITIZER_SOURCES}
 )
 target_link_libraries(anode anode_app_common dem dem_geometry models fem coupling)

@@ -17,6 +17,8 @@ Command study_command();
 Command shapes_generate_command();
 Command shapes_convert_command();
 Command voids_command();
+Command compact_command();
+Command penetrate_command();
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
@@ -34,6 +36,8 @@ const std::vector<Command>& commands() {
       shapes_generate_command(),
       shapes_convert_command(),
       voids_command(),
+      compact_command(),
+      penetrate_command(),
   };
   return all;
 }

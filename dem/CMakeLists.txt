@@ -25,6 +25,7 @@ add_library(dem
   src/scenes/container.cc
   src/scenes/dsr.cc
   src/scenes/paste.cc
+  src/scenes/pitch_compaction.cc
   src/scenes/grain_feed.cc
   src/walls/servo.cc
   src/walls/wall.cc

@@ -12,7 +12,9 @@
 
 #include "dem/core/error.h"
 #include "dem/particles/clump_library.h"
+#include "dem/particles/particle_system.h"
 #include "dem/scenes/paste.h"
+#include "dem/scenes/pitch_compaction.h"
 
 namespace dem {
 namespace {
@@ -249,6 +251,127 @@ TEST(UnitPaste, BadRecipesAreRefused) {
   p = recipe(0.55);  // does not fit the small disc
   p.attempts_per_clump = 200;
   EXPECT_THROW(generate_paste(sample, p), InputError);
+}
+
+// ---- Vibro-compaction and pitch penetration (thesis section 8.6.3, dem/scenes/pitch_compaction.h)
+
+CokePhase small_coke(double mass) {
+  CokePhase c;
+  c.shapes = random_shapes();
+  c.diameter_min = 0.6e-3;
+  c.diameter_max = 0.9e-3;
+  c.mass = mass;
+  return c;
+}
+
+BinderPhase pitch150(double radius, double mass) {
+  BinderPhase b;
+  b.burgers.normal = {1231, 721, 24.8, 11.85};  // table 8.4, 150 C
+  b.burgers.tangential = b.burgers.normal;
+  b.element_radius = radius;
+  b.mass = mass;
+  return b;
+}
+
+TEST(UnitCompaction, PorosityOfAKnownConfiguration) {
+  // 20 spheres of R = 0.5 mm under a plate 4 mm above the floor of a 4 x 5 mm box.
+  const double solid = 20 * 4.0 / 3.0 * pi * std::pow(0.5e-3, 3);
+  EXPECT_NEAR(sample_porosity(solid, 4e-3 * 5e-3, 4e-3), 1 - 20 * (pi / 6) * 1e-9 / 80e-9, 1e-14);
+  EXPECT_NEAR(sample_porosity(0, 1e-6, 1e-3), 1.0, 0);
+  EXPECT_THROW(sample_porosity(solid, 1e-6, 0), InputError);
+}
+
+// A tiny mixture (3.2 x 3.2 mm box, ~10 grains of 0.7-1.0 mm, 60 elements of R = 0.2 mm) through
+// the whole protocol: the sample is the one asked for (masses within one grain / one element),
+// nothing is lost, the porosity is the definition applied to the final plate height, and the
+// servo holds the top-plate stress over the last half of the vibration (one cycle).
+TEST(VerificationCompaction, TinySampleKeepsItsMassAndTheServoHoldsTheStress) {
+  CompactionBox box;
+  box.width_x = box.width_y = 3.2e-3;
+  box.height = 4e-3;
+  const double coke_target = 6e-6, element_mass = 1310 * 4.0 / 3.0 * pi * std::pow(0.2e-3, 3);
+  CokePhase coke = small_coke(coke_target);
+  coke.diameter_min = 0.7e-3;
+  coke.diameter_max = 1.0e-3;
+  coke.contact_stiffness = 2e3;  // softer than the thesis's 1e4 N/m: a 2x longer time step
+  const BinderPhase binder = pitch150(0.2e-3, 60 * element_mass);
+  CompactionProtocol p;
+  p.settle_time = 0.01;
+  p.load_time = 0.02;
+  p.top_stress = 0.05e6;
+  p.vibration_time = 1.0 / 60;
+  p.amplitude = 0.05e-3;
+  const CompactionResult r = run_vibro_compaction(box, coke, binder, p);
+  EXPECT_EQ(r.binder_elements, 60u);
+  EXPECT_NEAR(r.binder_mass, 60 * element_mass, 1e-12 * element_mass);
+  const double grain_max = coke.density * pi / 6 * std::pow(coke.diameter_max, 3);
+  EXPECT_NEAR(r.coke_mass, coke_target, 0.5 * grain_max + 0.05 * coke_target);  // union volume of the scaled shapes
+  EXPECT_GE(r.clumps, 5u);
+  EXPECT_DOUBLE_EQ(r.total_mass_start, r.total_mass_end);
+  EXPECT_EQ(r.outside, 0u);
+  EXPECT_NEAR(r.porosity, 1 - (r.coke_volume + r.binder_volume) / (box.width_x * box.width_y * r.plate_height), 1e-12);
+  EXPECT_NEAR(r.binder_volume, 60 * 4.0 / 3.0 * pi * std::pow(0.2e-3, 3), 1e-20);
+  EXPECT_GT(r.porosity, 0.1);
+  EXPECT_LT(r.porosity, 0.8);
+  EXPECT_LT(r.plate_height, r.placement_height);  // the plate came down onto the bed
+  EXPECT_NEAR(r.stress_mean / p.top_stress, 1, 0.05);
+  std::printf("tiny compaction: %zu grains, %zu elements, porosity %.4f, stress %.4g +- %.3g Pa, %llu steps\n",
+              r.clumps, r.binder_elements, r.porosity, r.stress_mean, r.stress_rms, (unsigned long long)r.steps);
+}
+
+TEST(UnitPenetration, CountsOnAKnownConfiguration) {
+  MaterialTable m;
+  Material coke;
+  coke.name = "coke";
+  Material pitch;
+  pitch.name = "pitch";
+  m.add(coke);
+  m.add(pitch);
+  m.finalize();
+  ParticleSystem system(m, 1.0);
+  // One grain of two member spheres R = 1 mm at z = 10 mm, x = 0 and 1.5 mm: layer 9 - 11 mm.
+  const ClumpTemplate grain = ClumpTemplate::from_spheres({{Vec3(0, 0, 0), 1e-3}, {Vec3(1.5e-3, 0, 0), 1e-3}}, 200);
+  system.add_clump(grain, 0, Vec3(0.75e-3, 0, 10e-3), Quat::Identity(), 0);
+  const double r = 0.4e-3;
+  system.add_sphere(Vec3(0, 0, 8.8e-3), r, 1);          // below the layer, touches member 0 (gap -0.2 mm)
+  system.add_sphere(Vec3(0.75e-3, 0, 8.9e-3), r, 1);    // below, touches both members
+  system.add_sphere(Vec3(-1.0e-3, 0, 9.5e-3), r, 1);    // penetrated, touches member 0
+  system.add_sphere(Vec3(5e-3, 0, 9.5e-3), r, 1);       // penetrated, no contact
+  system.add_sphere(Vec3(0, 0, 11.3e-3), r, 1);         // through the layer, touches member 0
+  system.add_sphere(Vec3(0, 0, 5e-3), r, 1);            // far below
+  std::size_t pen = 0, above = 0, pairs = 0, spheres = 0;
+  count_penetration(system, 1, 9e-3, 11e-3, &pen, &above, &pairs, &spheres);
+  EXPECT_EQ(pen, 3u);
+  EXPECT_EQ(above, 1u);
+  EXPECT_EQ(pairs, 4u);
+  EXPECT_EQ(spheres, 5u);
+}
+
+// A small penetration test (12 x 6 mm, 3 grains, pitch 150 C): the grains do not move, the
+// plate moves up and pitch enters the layer.
+TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
+  PenetrationSetup s;
+  s.box_x = 12e-3;
+  s.box_y = 6e-3;
+  s.box_z = 14e-3;
+  s.grains = 3;
+  s.grain_layer_centre = 7.5e-3;
+  s.grain_layer_thickness = 3e-3;
+  s.pitch_layer_thickness = 4.8e-3;
+  s.duration = 0.1;
+  CokePhase coke = small_coke(0);
+  coke.diameter_min = 1.5e-3;
+  coke.diameter_max = 2e-3;
+  const PenetrationResult r = run_penetration(s, coke, pitch150(0.4e-3, 0));
+  EXPECT_EQ(r.grains, 3u);
+  EXPECT_GT(r.elements, 500u);
+  EXPECT_LT(r.max_grain_displacement, 1e-9);
+  EXPECT_GT(r.plate_height, 1e-3);
+  EXPECT_GT(r.penetrated, 0u);
+  EXPECT_GT(r.pitch_coke_contacts, 0u);
+  std::printf("tiny penetration: %zu elements, penetrated %zu, contacts %zu, plate %.3g mm, grains moved %.3g m, %llu steps\n",
+              r.elements, r.penetrated, r.pitch_coke_contacts, r.plate_height * 1e3, r.max_grain_displacement,
+              (unsigned long long)r.steps);
 }
 
 }  // namespace
