@@ -36,6 +36,8 @@ def main(run):
     ax.plot(s["stress_MPa"], s["rho_network_uohm_m"], "o-", label="contact network (four-probe)")
     if any(v > 0 for v in s["rho_fe_uohm_m"]):
         ax.plot(s["stress_MPa"], s["rho_fe_uohm_m"], "s--", label="FE, voxel image (four-probe)")
+    if any(v > 0 for v in s.get("rho_continuum_uohm_m", [])):
+        ax.plot(s["stress_MPa"], s["rho_continuum_uohm_m"], "^:", label="FE, continuum sigma(phi) (four-probe)")
     ax.set_xlabel("axial stress [MPa]")
     ax.set_ylabel("bed resistivity [µΩ·m]")
     ax.set_yscale("log")

@@ -5,8 +5,9 @@
 // plunger through a list of stress levels up to 3 MPa, recording the stress - density curve ->
 // at each level: the contact network (Hertz radii from the contact forces, Holm constrictions
 // plus the FE-derived grain bulk path) and the FE conductivity of the voxelised packing (phase
-// image on the square prism inscribed in the tube) -> four-probe resistivity vs stress and
-// density by both methods -> summary.csv, history.csv, PNG plots (scripts/plot_study.py),
+// image on the square prism inscribed in the tube), and FE on the same prism with sigma(phi) of
+// the coarse-grained solid fraction anchored on the network (the continuum model) -> four-probe
+// resistivity vs stress and density by all three -> summary.csv, history.csv, PNG plots (scripts/plot_study.py),
 // VTK of grains, contacts (with currents), fields and the FE solution; run.json.
 //
 // Stress scaling: with the thesis' soft contacts (k_n = 1e4 N/m) a 3 MPa load would overlap the
@@ -218,6 +219,12 @@ void declare(ParameterHandler& prm) {
   declare_choice(prm, "voxel_mixing", "arithmetic", "arithmetic|harmonic|threshold",
                  "Conductivity of a partly filled voxel from its solid fraction.");
   declare_real(prm, "kernel_width_mm", 1.5, 1e-4, 1e3, "Gaussian width w of the coarse-grained fields [mm].");
+  declare_real(prm, "continuum_kernel_width_mm", 0, 0, 1e3,
+               "Gaussian width of the solid fraction of the continuum model [mm]; 0 = the mean grain diameter.");
+  declare_real(prm, "continuum_critical_fraction", 0.3, 0, 0.99,
+               "phi_c of the continuum model sigma = sigma_net ((phi - phi_c)/(phi_mean - phi_c))^t on the "
+               "coarse-grained solid fraction (FE, with finite_elements; docs/conduction.md 6.5).");
+  declare_real(prm, "continuum_exponent", 2.0, 0, 10, "t of the continuum model (3D percolation: about 2).");
   prm.leave_subsection();
   prm.enter_subsection("Analysis");
   declare_real(prm, "history_interval_s", 0.005, 1e-6, 1e3, "Interval of history.csv rows [s].");
@@ -248,6 +255,8 @@ struct LevelResult {
   double rho_fe = 0;          ///< four-probe, FE on the voxel image [Ohm m]
   double fe_dofs = 0;
   double fe_solid_fraction = 0;  ///< mean phase-image fraction of the FE box
+  double rho_continuum = 0;      ///< four-probe, FE on sigma(phi) of the coarse-grained field [Ohm m]
+  double continuum_solid_fraction = 0;  ///< mean coarse-grained phi of the prism between the probes
   double hold_time = 0;          ///< hold used at the level [s]
   bool reached = false;          ///< window mean within the tolerance
 };
@@ -262,6 +271,9 @@ struct AnalysisSettings {
   double pore_ratio = 1e-6;
   coupling::VoxelMixing mixing = coupling::VoxelMixing::arithmetic;
   double kernel_width = 0;  ///< [m]
+  double continuum_width = 0;                ///< kernel width of the continuum's phi [m]
+  double continuum_critical_fraction = 0.3;  ///< phi_c of the sigma(phi) law
+  double continuum_exponent = 2.0;           ///< t of the sigma(phi) law
   double diameter = 0;      ///< tube [m]
   double cell_area = 0;     ///< [m^2]
   double d_mean = 0;        ///< mean grain diameter (probe-plane band) [m]
@@ -279,6 +291,9 @@ struct LevelAnalysis {
   coupling::Grid fe_grid;
   std::unique_ptr<fem::conduction::VoxelConductivity> sigma;
   std::unique_ptr<fem::conduction::ConductionSolver> solver;  ///< refers to *sigma
+  coupling::Grid continuum_grid;
+  std::unique_ptr<fem::conduction::VoxelConductivity> continuum_sigma;
+  std::unique_ptr<fem::conduction::ConductionSolver> continuum_solver;  ///< refers to *continuum_sigma
 };
 
 // The contact network, its four-probe and two-probe resistivities, the coarse-grained fields
@@ -375,6 +390,70 @@ LevelAnalysis analyse_level(const dem::Simulation& sim, const AnalysisSettings& 
                                      " S/m is at the pore level): refine Conduction/voxel_mm"));
     r.rho_fe = fr.four_probe_resistivity;
     r.fe_dofs = double(fr.n_dofs);
+
+    // (b) The continuum model on the same prism: sigma(phi) of the solid fraction coarse-grained
+    // at a width of about a grain (a continuum field, not the grain-resolving one of fields.vtu),
+    // on cells of w_c/2, the percolation law anchored on this bed's network resistivity at the
+    // probe section's mean phi. A uniform bed gives rho_network back, so the ratio shows what the
+    // density variations inside the column do to the reading.
+    const double wc = a.continuum_width > 0 ? a.continuum_width : a.d_mean;
+    coupling::Grid wide = field_grid;
+    for (int d = 0; d < 3; ++d)
+      wide.n[d] = std::max(2, int(std::lround((wide.upper[d] - wide.lower[d]) / (0.5 * wc))));
+    coupling::CoarseGrainedFields continuum_fields = coupling::coarse_grain(sim, wide, {wc, 3.0});
+    {
+      // Wall correction: a kernel this wide reaches through the tube wall, where there is no
+      // bed, and would read the bed near the wall as looser than it is. Divide by the same
+      // coarse-graining of the tube's own volume (a lattice of points filling the cylinder),
+      // i.e. by the fraction of each kernel that lies inside the tube.
+      std::vector<coupling::SolidSphere> tube;
+      const double h = 0.25 * wc, rt = 0.5 * a.diameter;
+      for (double z = 0.5 * h; z < r.bed_height; z += h)
+        for (double y = -rt + 0.5 * h; y < rt; y += h)
+          for (double x = -rt + 0.5 * h; x < rt; x += h)
+            if (x * x + y * y < rt * rt) tube.push_back({dem::Vec3(x, y, z), 0.1 * h, h * h * h});
+      const coupling::CoarseGrainedFields inside = coupling::coarse_grain(tube, wide, {wc, 3.0});
+      for (std::size_t c = 0; c < continuum_fields.solid_fraction.size(); ++c)
+        continuum_fields.solid_fraction[c] =
+            inside.solid_fraction[c] > 0.05 ? continuum_fields.solid_fraction[c] / inside.solid_fraction[c] : 0.0;
+    }
+    out.continuum_grid = out.fe_grid;
+    for (int d = 0; d < 3; ++d)
+      out.continuum_grid.n[d] =
+          std::max(2, int(std::ceil((out.fe_grid.upper[d] - out.fe_grid.lower[d]) / (0.5 * wc))));
+    const std::vector<double> phi = coupling::sample_solid_fraction(continuum_fields, out.continuum_grid);
+    // The anchor is the mean phi between the probe planes: the network's four-probe reading
+    // is the resistivity of that part of the bed (the looser layers at the floor and the
+    // plunger lie outside it).
+    double phi_mean = 0;
+    std::size_t n_probe = 0;
+    for (int k = 0; k < out.continuum_grid.n[2]; ++k) {
+      const double zc = out.continuum_grid.centre(0, 0, k)[2];
+      if (zc < z1 || zc > z2) continue;
+      for (int j = 0; j < out.continuum_grid.n[1]; ++j)
+        for (int i = 0; i < out.continuum_grid.n[0]; ++i) {
+          phi_mean += phi[out.continuum_grid.index(i, j, k)];
+          ++n_probe;
+        }
+    }
+    phi_mean /= double(std::max<std::size_t>(n_probe, 1));
+    r.continuum_solid_fraction = phi_mean;
+    if (!(phi_mean > a.continuum_critical_fraction))
+      throw dem::InputError(dem::cat("Conduction/continuum_critical_fraction = ", a.continuum_critical_fraction,
+                                     " is not below the mean coarse-grained solid fraction ", phi_mean,
+                                     " of the bed at ", level_mpa, " MPa: lower it"));
+    coupling::DensityConductivityLaw law;
+    law.reference_conductivity = 1 / r.rho_network;
+    law.reference_fraction = phi_mean;
+    law.critical_fraction = a.continuum_critical_fraction;
+    law.exponent = a.continuum_exponent;
+    law.floor_conductivity = a.pore_ratio * law.reference_conductivity;
+    out.continuum_sigma = std::make_unique<fem::conduction::VoxelConductivity>(
+        coupling::density_conductivity(continuum_fields, out.continuum_grid, law));
+    cp.n_cells = {{unsigned(out.continuum_grid.n[0]), unsigned(out.continuum_grid.n[1]),
+                   unsigned(out.continuum_grid.n[2])}};
+    out.continuum_solver = std::make_unique<fem::conduction::ConductionSolver>(communicator, cp, *out.continuum_sigma);
+    r.rho_continuum = out.continuum_solver->run().back().four_probe_resistivity;
   }
   out.potentials = rn.potentials();
   out.network = std::move(net);
@@ -456,6 +535,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double pore_ratio = prm.get_double("pore_conductivity_ratio");
   const std::string mixing_name = prm.get("voxel_mixing");
   const double kernel_width = 1e-3 * prm.get_double("kernel_width_mm");
+  const double continuum_width = 1e-3 * prm.get_double("continuum_kernel_width_mm");
+  const double continuum_critical_fraction = prm.get_double("continuum_critical_fraction");
+  const double continuum_exponent = prm.get_double("continuum_exponent");
   prm.leave_subsection();
   prm.enter_subsection("Analysis");
   const double history_interval = prm.get_double("history_interval_s");
@@ -551,6 +633,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   analysis.pore_ratio = pore_ratio;
   analysis.mixing = mixing;
   analysis.kernel_width = kernel_width;
+  analysis.continuum_width = continuum_width;
+  analysis.continuum_critical_fraction = continuum_critical_fraction;
+  analysis.continuum_exponent = continuum_exponent;
   analysis.diameter = diameter;
   analysis.cell_area = cell_area;
   analysis.d_mean = d_mean;
@@ -689,7 +774,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
         std::cerr << std::setprecision(4) << "study: " << levels_mpa[k] << " MPa: stress "
                   << r.stress * 1e-6 << " MPa, density " << r.bulk_density * 1e-3
                   << " g/cm3, rho_network " << r.rho_network * 1e6 << " uOhm m"
-                  << (use_fe ? dem::cat(", rho_FE ", r.rho_fe * 1e6, " uOhm m") : std::string())
+                  << (use_fe ? dem::cat(", rho_FE ", r.rho_fe * 1e6, " uOhm m, rho_continuum ",
+                                        r.rho_continuum * 1e6, " uOhm m")
+                             : std::string())
                   << std::endl;
     }
     progress.finish();
@@ -726,6 +813,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     dir->record("coke_resistivity_ohm_m", conduction.resistivity);
     dir->record("contact_radius_model", conduction.radius_model == coupling::ContactRadiusModel::hertz_from_force ? "hertz" : "overlap");
     dir->record("bulk_coefficient", conduction.bulk_coefficient);
+    dir->record("continuum_law", dem::cat("sigma = sigma_network ((phi - ", continuum_critical_fraction,
+                                          ") / (phi_mean - ", continuum_critical_fraction, "))^",
+                                          continuum_exponent, ", phi coarse-grained at w = ",
+                                          (continuum_width > 0 ? continuum_width : d_mean) * 1e3, " mm"));
     dir->record("wall_time_s", wall_total);
     dir->record("steps", sim.step_count());
   }
@@ -733,6 +824,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (use_fe && last.solver) {
     const std::string pvtu = last.solver->write_output(out.directory.string(), "conduction", 0);
     if (root) dir->add_output(pvtu);
+    const std::string continuum = last.continuum_solver->write_output(out.directory.string(), "continuum", 0);
+    if (root) dir->add_output(continuum);
   }
   if (!root) return 0;
   dem::io::CsvTable summary({"stress_MPa", "target_MPa", "bed_height_mm", "bulk_density_g_cm3",
@@ -740,14 +833,16 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                              "contact_density_per_mm3", "mean_contact_radius_um",
                              "rho_network_uohm_m", "rho_network_two_probe_uohm_m", "rho_fe_uohm_m",
                              "rho_network_over_rho_coke", "rho_fe_over_rho_coke", "fe_dofs",
-                             "fe_image_solid_fraction", "hold_time_s", "target_reached"});
+                             "fe_image_solid_fraction", "rho_continuum_uohm_m", "continuum_solid_fraction",
+                             "hold_time_s", "target_reached"});
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
     summary.add_row({r.stress * 1e-6, targets_mpa[k], r.bed_height * 1e3, r.bulk_density * 1e-3,
                      r.solid_fraction, double(r.contacts), r.coordination, r.contact_density * 1e-9,
                      r.mean_radius * 1e6, r.rho_network * 1e6, r.rho_network_2p * 1e6, r.rho_fe * 1e6,
                      r.rho_network / conduction.resistivity, r.rho_fe / conduction.resistivity,
-                     r.fe_dofs, r.fe_solid_fraction, r.hold_time, r.reached ? 1.0 : 0.0});
+                     r.fe_dofs, r.fe_solid_fraction, r.rho_continuum * 1e6, r.continuum_solid_fraction,
+                     r.hold_time, r.reached ? 1.0 : 0.0});
   }
   summary.write(dir->file("summary.csv"),
                 {"anode study: " + sample.population.recipe + ", resistivity vs stress by network (Holm + bulk) and FE (voxel image)",
@@ -834,6 +929,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir->record("final_stress_MPa", final_level.stress * 1e-6);
   dir->record("final_rho_network_uohm_m", final_level.rho_network * 1e6);
   dir->record("final_rho_fe_uohm_m", final_level.rho_fe * 1e6);
+  dir->record("final_rho_continuum_uohm_m", final_level.rho_continuum * 1e6);
   dir->finish();
   std::cout << std::setprecision(4) << "anode study: " << sample.population.recipe << ", "
             << sample.mass * 1e3 << " g, " << system.n_clumps() << " grains in the "
@@ -843,7 +939,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     std::cout << "  " << r.stress * 1e-6 << " MPa: density " << r.bulk_density * 1e-3
               << " g/cm3, Z = " << r.coordination << ", <a> = " << r.mean_radius * 1e6
               << " um, rho network " << r.rho_network * 1e6 << " uOhm m";
-    if (use_fe) std::cout << ", rho FE (voxels) " << r.rho_fe * 1e6 << " uOhm m";
+    if (use_fe)
+      std::cout << ", rho FE (voxels) " << r.rho_fe * 1e6 << " uOhm m, rho FE (continuum) "
+                << r.rho_continuum * 1e6 << " uOhm m";
     std::cout << '\n';
   }
   std::cout << "  wall time " << wall_total << " s\n  output: " << dir->path().string() << '\n';
@@ -859,7 +957,7 @@ Command study_command() {
           "level computes the four-probe resistivity from the contact network (Hertz radii, Holm "
           "constrictions, grain bulk path) and from FE on the voxelised packing. Writes "
           "summary.csv, history.csv (stress-density curve), PNG plots, network.vtu (contact "
-          "currents), fields.vtu, phase_image.vtu, conduction_000.pvtu, grains VTK, state.h5, run.json.",
+          "currents), fields.vtu, phase_image.vtu, conduction_000.pvtu, continuum_000.pvtu, grains VTK, state.h5, run.json.",
           declare, run};
 }
 

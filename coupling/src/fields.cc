@@ -110,6 +110,48 @@ double CoarseGrainedFields::mean_solid_fraction(const dem::Vec3& lo, const dem::
   return n ? s / double(n) : 0.0;
 }
 
+double CoarseGrainedFields::solid_fraction_at(const dem::Vec3& x) const {
+  // Per axis: the two neighbouring centres and the weight of the upper one (clamped to [0, 1]).
+  std::array<int, 3> lo{};
+  std::array<double, 3> t{};
+  for (int d = 0; d < 3; ++d) {
+    const double u = (x[d] - grid.lower[d]) / grid.spacing(d) - 0.5;  // in units of cells from centre 0
+    const int last = grid.n[d] - 1;
+    if (last == 0 || u <= 0) {
+      lo[d] = 0;
+      t[d] = 0;
+    } else if (u >= last) {
+      lo[d] = last - 1;
+      t[d] = 1;
+    } else {
+      lo[d] = std::min(int(std::floor(u)), last - 1);
+      t[d] = u - lo[d];
+    }
+  }
+  double value = 0;
+  for (int c = 0; c < 8; ++c) {
+    std::array<int, 3> idx{};
+    double w = 1;
+    for (int d = 0; d < 3; ++d) {
+      const int up = (c >> d) & 1;
+      idx[d] = std::min(lo[d] + up, grid.n[d] - 1);
+      w *= up ? t[d] : 1 - t[d];
+    }
+    if (w != 0) value += w * solid_fraction[grid.index(idx[0], idx[1], idx[2])];
+  }
+  return value;
+}
+
+std::vector<double> sample_solid_fraction(const CoarseGrainedFields& fields, const Grid& target) {
+  target.validate();
+  std::vector<double> phi(target.size());
+  for (int k = 0; k < target.n[2]; ++k)
+    for (int j = 0; j < target.n[1]; ++j)
+      for (int i = 0; i < target.n[0]; ++i)
+        phi[target.index(i, j, k)] = fields.solid_fraction_at(target.centre(i, j, k));
+  return phi;
+}
+
 std::vector<SolidSphere> solid_spheres(const dem::Simulation& sim) {
   const auto& ps = sim.system();
   const auto& s = ps.spheres;

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include "coupling/fe_transfer.h"
 #include "coupling/fields.h"
+#include "fem/conduction/conduction_solver.h"
 #include "dem/core/error.h"
 #include "dem/integrate/simulation.h"
 #include "dem/particles/material.h"
@@ -187,6 +189,75 @@ TEST(UnitFields, ConductivityImageMixingAndLaw) {
   bad.upper = dem::Vec3(1, 1, -1);
   EXPECT_THROW(phase_image({}, bad), dem::InputError);
   EXPECT_THROW(coarse_grain(std::vector<SolidSphere>{}, Grid{}, {0.0, 3}), dem::InputError);
+}
+
+
+// Trilinear interpolation between cell centres reproduces a linear field exactly; beyond the
+// outermost centres it keeps the nearest centre plane's value on that axis.
+TEST(VerificationCoarseGraining, InterpolationIsExactForALinearFieldAndClampsOutside) {
+  CoarseGrainedFields f;
+  f.grid.lower = dem::Vec3(0, 0, -1);
+  f.grid.upper = dem::Vec3(1, 2, 2);
+  f.grid.n = {{5, 4, 6}};
+  const auto linear = [](const dem::Vec3& x) { return 0.2 + 0.01 * x[0] + 0.02 * x[1] - 0.03 * x[2]; };
+  f.solid_fraction.resize(f.grid.size());
+  for (int k = 0; k < 6; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 5; ++i) f.solid_fraction[f.grid.index(i, j, k)] = linear(f.grid.centre(i, j, k));
+  const dem::Vec3 first = f.grid.centre(0, 0, 0), last = f.grid.centre(4, 3, 5);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int t = 0; t < 200; ++t) {
+    dem::Vec3 x;
+    for (int d = 0; d < 3; ++d) x[d] = first[d] + u(rng) * (last[d] - first[d]);
+    EXPECT_NEAR(f.solid_fraction_at(x), linear(x), 1e-14);
+  }
+  // Below the first centre in x (but inside the grid) and beyond the grid in z.
+  EXPECT_NEAR(f.solid_fraction_at(dem::Vec3(0.02, 1.1, 0.3)), linear(dem::Vec3(first[0], 1.1, 0.3)), 1e-14);
+  EXPECT_NEAR(f.solid_fraction_at(dem::Vec3(0.5, 1.1, 7)), linear(dem::Vec3(0.5, 1.1, last[2])), 1e-14);
+  // Sampling on the fields' own grid returns the cell values.
+  const std::vector<double> again = sample_solid_fraction(f, f.grid);
+  for (std::size_t c = 0; c < again.size(); ++c) EXPECT_NEAR(again[c], f.solid_fraction[c], 1e-15);
+}
+
+// The continuum model on a bed whose coarse-grained density varies along the current only:
+// the layers are in series, so the four-probe resistivity between two layer faces is the mean
+// of 1/sigma(phi_k) over the layers between them, and sigma_eff = H / sum(h / sigma_k).
+TEST(VerificationContinuumConduction, LayeredDensityFieldGivesTheSeriesSumOfTheLaw) {
+  CoarseGrainedFields f;
+  f.grid.lower = dem::Vec3(-5e-3, -5e-3, 0);
+  f.grid.upper = dem::Vec3(5e-3, 5e-3, 2e-2);
+  f.grid.n = {{3, 3, 8}};
+  f.solid_fraction.resize(f.grid.size());
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) f.solid_fraction[f.grid.index(i, j, k)] = 0.40 + 0.03 * k;
+  DensityConductivityLaw law;
+  law.reference_conductivity = 2e4;  // 50 uOhm m at the mean solid fraction
+  law.reference_fraction = 0.505;
+  law.critical_fraction = 0.3;
+  law.exponent = 2;
+  std::vector<double> phi;
+  const fem::conduction::VoxelConductivity sigma = density_conductivity(f, f.grid, law, &phi);
+  ASSERT_EQ(phi.size(), f.grid.size());
+  fem::conduction::ConductionParameters cp;
+  cp.box_size = fe_box_size(f.grid);
+  cp.n_cells = {{3, 3, 8}};
+  cp.conductivity_at_cell_centres = true;
+  cp.probe_z1 = 0.5e-2;  // faces of layers 2 and 6
+  cp.probe_z2 = 1.5e-2;
+  fem::conduction::ConductionSolver solver(MPI_COMM_WORLD, cp, sigma);
+  const auto r = solver.run().back();
+  double series_probe = 0, series_all = 0;
+  for (int k = 0; k < 8; ++k) {
+    const double rho_k = 1 / law(0.40 + 0.03 * k);
+    series_all += rho_k / 8;
+    if (k >= 2 && k < 6) series_probe += rho_k / 4;
+  }
+  EXPECT_NEAR(r.four_probe_resistivity / series_probe, 1, 1e-9);
+  EXPECT_NEAR(r.effective_conductivity * series_all, 1, 1e-9);
+  // Denser layers conduct better: the law's bed is not the uniform bed at the mean density.
+  EXPECT_GT(series_all * law.reference_conductivity, 1.0);
 }
 
 }  // namespace

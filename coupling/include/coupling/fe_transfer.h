@@ -35,4 +35,19 @@ inline fem::conduction::VoxelConductivity density_conductivity(const CoarseGrain
   return voxel_conductivity(fields.grid, std::move(sigma));
 }
 
+/// The continuum model on an FE box `target` (e.g. the four-probe prism inside the fields'
+/// grid): sigma(phi) at each target cell centre, phi interpolated from the fields
+/// (sample_solid_fraction). Passes back the sampled phi in `phi` if it is not null.
+inline fem::conduction::VoxelConductivity density_conductivity(const CoarseGrainedFields& fields,
+                                                               const Grid& target,
+                                                               const DensityConductivityLaw& law,
+                                                               std::vector<double>* phi = nullptr) {
+  law.validate();
+  std::vector<double> f = sample_solid_fraction(fields, target);
+  std::vector<double> sigma(f.size());
+  for (std::size_t c = 0; c < sigma.size(); ++c) sigma[c] = law(f[c]);
+  if (phi) *phi = std::move(f);
+  return voxel_conductivity(target, std::move(sigma));
+}
+
 }  // namespace coupling

@@ -71,7 +71,15 @@ struct CoarseGrainedFields {
   double grid_volume() const;
   /// Mean of phi over the cells whose centres lie in [lower, upper] (a sub-box).
   double mean_solid_fraction(const dem::Vec3& lower, const dem::Vec3& upper) const;
+  /// phi at x, trilinear between the cell centres (exact for a linear field); outside the
+  /// hull of the centres (within half a cell of the grid faces, or beyond) the nearest centre
+  /// plane's value is kept on that axis.
+  double solid_fraction_at(const dem::Vec3& x) const;
 };
+
+/// phi at every cell centre of `target` (e.g. an FE box inside the fields' grid), by
+/// CoarseGrainedFields::solid_fraction_at; x fastest, as Grid::index.
+std::vector<double> sample_solid_fraction(const CoarseGrainedFields& fields, const Grid& target);
 
 /// Solid fraction of `spheres` on `grid` (stress left zero).
 /// The kernel of each sphere, W(x) ~ exp(-|x - x_p|^2 / (2 w^2)) - exp(-c^2 / 2) for
