@@ -2,6 +2,7 @@
 add_library(dem
   src/analysis/bed.cc
   src/contact/contact_law.cc
+  src/contact/linear_contact_block.cc
   src/integrate/rigid_rotation.cc
   src/integrate/simulation.cc
   src/io/atomic_file.cc

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <random>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -21,7 +22,9 @@ namespace {
 struct Bed {
   test::Scene scene;
   std::unique_ptr<Simulation> sim;
-  explicit Bed(bool clumps, std::size_t spheres = 300) {
+  /// `n_materials` = 2: spheres alternate between two grain materials (several pair
+  /// parameter sets); `vector_contacts`: SimulationSettings::vector_contacts.
+  explicit Bed(bool clumps, std::size_t spheres = 300, int n_materials = 1, bool vector_contacts = true) {
     Material m;
     m.name = "grain";
     m.normal_stiffness = 2e4;
@@ -29,6 +32,13 @@ struct Bed {
     m.friction = 0.4;
     m.restitution = 0.4;
     scene.materials.add(m);
+    if (n_materials > 1) {
+      m.name = "grain2";
+      m.normal_stiffness = 3e4;
+      m.friction = 0.25;
+      m.restitution = 0.6;
+      scene.materials.add(m);
+    }
     scene.finalize();
     LatticeInsertion how;
     how.count = clumps ? 60 : spheres;
@@ -48,8 +58,12 @@ struct Bed {
     walls[0].motion().kind = WallMotion::Kind::sinusoidal;
     walls[0].motion().amplitude = 0.2e-3;
     walls[0].motion().frequency = 60;
+    if (n_materials > 1)
+      for (std::size_t i = 0; i < scene.system->n_spheres(); ++i)
+        scene.system->spheres.material[i] = std::uint16_t(i % 2);
     SimulationSettings s;
     s.time_step = 2e-6;
+    s.vector_contacts = vector_contacts;
     sim = std::make_unique<Simulation>(*scene.system, std::move(walls), s);
   }
 };
@@ -150,5 +164,49 @@ TEST(UnitCheckpoint, RejectsAnotherScene) {
   std::filesystem::remove(path);
 }
 
+}  // namespace
+}  // namespace dem
+
+namespace dem {
+namespace {
+// The SIMD kernel of the linear law (SimulationSettings::vector_contacts, the default) against
+// the scalar force loop: a dense bed of 4000 spheres shaken with random velocities and spins
+// (colliding, sliding and separating pairs; walls), on the thread count of the run, gives the
+// same positions, velocities, spins and tangential springs bit for bit. Without FMA only: with
+// -march=native the two paths contract differently and agree to round-off.
+void vector_kernel_matches_scalar_loop(int n_materials) {
+  Bed vec(false, 4000, n_materials, true), scalar(false, 4000, n_materials, false);
+  for (Bed* bed : {&vec, &scalar}) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<real> u(-0.3, 0.3);
+    for (auto& v : bed->scene.system->spheres.velocity) v = Vec3(u(rng), u(rng), u(rng));
+    for (auto& w : bed->scene.system->spheres.angular_velocity) w = Vec3(u(rng), u(rng), u(rng)) * 300;
+    bed->sim->run(300);
+  }
+  ASSERT_GT(vec.sim->neighbors().n_pairs(), std::size_t(parallel_threshold));
+  std::size_t sliding = 0, touching = 0;
+  for (const auto& c : vec.sim->contacts()) {
+    ++touching;
+    sliding += c.tangential_force.norm() >= 0.2 * c.normal_force * (1 - 1e-9);  // mu >= 0.25 (mixed)
+  }
+  EXPECT_GT(touching, 1000u);
+  EXPECT_GT(sliding, 10u);
+#ifndef __FMA__
+  expect_identical(*vec.scene.system, *scalar.scene.system);
+  EXPECT_EQ(vec.sim->neighbors().history(), scalar.sim->neighbors().history());
+#else
+  real worst = 0;
+  for (std::size_t i = 0; i < vec.scene.system->n_spheres(); ++i)
+    worst = std::max(worst, (vec.scene.system->spheres.position[i] - scalar.scene.system->spheres.position[i]).norm());
+  EXPECT_LT(worst, 1e-12);
+#endif
+}
+
+TEST(VerificationDeterminism, SimdContactKernelGivesTheScalarLoopBitForBit) {
+  vector_kernel_matches_scalar_loop(1);
+}
+TEST(VerificationDeterminism, SimdContactKernelGivesTheScalarLoopWithTwoMaterials) {
+  vector_kernel_matches_scalar_loop(2);
+}
 }  // namespace
 }  // namespace dem

@@ -6,11 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <type_traits>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include "dem/contact/linear_contact_block.h"
 #include "dem/core/error.h"
 #include "dem/integrate/rigid_rotation.h"
 
@@ -359,6 +362,105 @@ void Simulation::balance_pairs(int n_threads) {
   }
 }
 
+// The sphere-sphere pairs [p_begin, p_end) of the linear law without rolling, through the
+// SIMD kernel: blocks of listed pairs are split branch-free into touching and apart ones; the
+// apart ones get their history cleared, the touching ones are gathered into a LinearContactBlock,
+// evaluated, and their forces, torques and histories scattered back in pair order, so the sums
+// are the scalar loop's, bit for bit.
+void Simulation::linear_pair_loop(std::ptrdiff_t p_begin, std::ptrdiff_t p_end, bool uniform_material,
+                                  Vec3* force, Vec3* torque, std::ptrdiff_t& lo, std::ptrdiff_t& hi) {
+  const SphereArrays& s = system_.spheres;
+  const MaterialTable& materials = system_.materials();
+  NeighborList& nl = *neighbors_;
+  constexpr std::size_t hs = CoulombTangential::history_size;
+  const index_t* first = nl.first().data();
+  const index_t* second = nl.second().data();
+  real* history = nl.history().data();
+  const real dt = settings_.time_step;
+  constexpr int cap = LinearContactBlock::capacity;
+  LinearContactBlock b;  // on the stack: lanes past the count hold stale values, never used
+  std::ptrdiff_t touching_pair[cap], apart_pair[cap];
+  index_t bi[cap], bj[cap];
+  auto set_parameters = [&b](int k, const PairParameters& pp) {
+    b.kn[k] = pp.normal_stiffness;
+    b.kt[k] = pp.tangential_stiffness;
+    b.damping[k] = pp.linear_damping;
+    b.damping_ratio[k] = pp.tangential_damping_ratio;
+    b.friction[k] = pp.friction;
+  };
+  if (uniform_material && s.size() > 0) {
+    const PairParameters& pp = materials.pair(s.material[0], s.material[0]);
+    for (int k = 0; k < LinearContactBlock::padded; ++k) set_parameters(k, pp);
+  }
+  for (std::ptrdiff_t p0 = p_begin; p0 < p_end; p0 += cap) {
+    const std::ptrdiff_t p1 = std::min(p_end, p0 + cap);
+    int c = 0, a = 0;
+    for (std::ptrdiff_t p = p0; p < p1; ++p) {  // the distance test of pair_state
+      const index_t i = first[p], j = second[p];
+      const Vec3 d = s.position[i] - s.position[j];
+      const real ri = s.radius[i], rj = s.radius[j];
+      const real r_sum = ri + rj;
+      const bool apart = d.squaredNorm() >= r_sum * r_sum;
+      b.r_i[c] = ri;
+      b.r_j[c] = rj;
+      b.dx[c] = d.x();
+      b.dy[c] = d.y();
+      b.dz[c] = d.z();
+      bi[c] = i;
+      bj[c] = j;
+      touching_pair[c] = p;
+      apart_pair[a] = p;
+      c += !apart;
+      a += apart;
+    }
+    for (int k = 0; k < a; ++k) {  // separated: the history starts afresh
+      real* h = history + std::size_t(apart_pair[k]) * hs;
+      std::uint64_t bits[hs];
+      std::memcpy(bits, h, sizeof bits);
+      if (((bits[0] | bits[1] | bits[2]) << 1) == 0) continue;  // all +-0: nothing to write
+      for (std::size_t q = 0; q < hs; ++q)
+        if (h[q] != 0) h[q] = 0;
+    }
+    for (int k = 0; k < c; ++k) {
+      const index_t i = bi[k], j = bj[k];
+      b.m_i[k] = s.body_mass[i];
+      b.m_j[k] = s.body_mass[j];
+      const Vec3 dv = s.velocity[i] - s.velocity[j];
+      b.dvx[k] = dv.x();
+      b.dvy[k] = dv.y();
+      b.dvz[k] = dv.z();
+      const Vec3& wi = s.angular_velocity[i];
+      const Vec3& wj = s.angular_velocity[j];
+      b.wix[k] = wi.x();
+      b.wiy[k] = wi.y();
+      b.wiz[k] = wi.z();
+      b.wjx[k] = wj.x();
+      b.wjy[k] = wj.y();
+      b.wjz[k] = wj.z();
+      const real* h = history + std::size_t(touching_pair[k]) * hs;
+      b.hx[k] = h[0];
+      b.hy[k] = h[1];
+      b.hz[k] = h[2];
+      if (!uniform_material) set_parameters(k, materials.pair(s.material[i], s.material[j]));
+    }
+    evaluate_linear_block(b, c, dt);
+    for (int k = 0; k < c; ++k) {
+      const index_t i = bi[k], j = bj[k];
+      real* h = history + std::size_t(touching_pair[k]) * hs;
+      h[0] = b.hx[k];
+      h[1] = b.hy[k];
+      h[2] = b.hz[k];
+      const Vec3 f(b.fx[k], b.fy[k], b.fz[k]);
+      force[i] += f;
+      force[j] -= f;
+      torque[i] += Vec3(b.tix[k], b.tiy[k], b.tiz[k]);
+      torque[j] -= Vec3(b.tjx[k], b.tjy[k], b.tjz[k]);
+      lo = std::min(lo, std::ptrdiff_t(std::min(i, j)));
+      hi = std::max(hi, std::ptrdiff_t(std::max(i, j)) + 1);
+    }
+  }
+}
+
 template <class Law>
 void Simulation::contact_forces(const Law& law, real half_dt) {
   SphereArrays& s = system_.spheres;
@@ -394,6 +496,14 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
   const bool forces_zeroed = forces_zeroed_;
   forces_zeroed_ = false;
   const std::ptrdiff_t* split = pair_split_.data();
+  // The SIMD kernel takes the elastic law without rolling; one material pair for all spheres
+  // lets it fill the parameter lanes once per block instead of per contact.
+  const bool vector_contacts = settings_.vector_contacts;
+  bool uniform_material = true;
+  if constexpr (std::is_same_v<Law, ContactLaw<LinearSpringDashpot, false>>)
+    if (vector_contacts)
+      for (std::size_t i = 1; i < n && uniform_material; ++i)
+        uniform_material = s.material[i] == s.material[0];
   int team = 1;
 #pragma omp parallel num_threads(n_threads) if (n_threads > 1)
   {
@@ -418,7 +528,14 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
     const std::ptrdiff_t p_begin = n_threads > 1 ? split[tid] : 0;
     const std::ptrdiff_t p_end =
         n_threads > 1 ? (tid + 1 == team_size() ? n_pairs : split[tid + 1]) : n_pairs;
-    for (std::ptrdiff_t p = p_begin; p < p_end; ++p) {
+    bool pairs_done = false;
+    if constexpr (std::is_same_v<Law, ContactLaw<LinearSpringDashpot, false>>) {
+      if (vector_contacts) {
+        linear_pair_loop(p_begin, p_end, uniform_material, force, torque, lo, hi);
+        pairs_done = true;
+      }
+    }
+    for (std::ptrdiff_t p = pairs_done ? p_end : p_begin; p < p_end; ++p) {
       const index_t i = first[p], j = second[p];
       real* h = history + std::size_t(p) * hs;
       PairState st;

@@ -27,6 +27,9 @@ struct SimulationSettings {
   real time_step_safety = 0.2;         ///< refuse dt above this fraction of the critical step
   ContactModelChoice contact;          ///< contact law
   int check_interval = 100;            ///< steps between NaN/inf checks
+  /// Evaluate the linear law without rolling (the common elastic case) with the SIMD kernel of
+  /// linear_contact_block.h; results are bit-identical to the scalar loop (false: scalar loop).
+  bool vector_contacts = true;
 };
 
 /// One contact of the current state, for snapshots and the coupling layer.
@@ -118,6 +121,8 @@ class Simulation {
   std::vector<std::ptrdiff_t> pair_split_;
   std::size_t split_build_ = std::size_t(-1);
   void balance_pairs(int n_threads);
+  void linear_pair_loop(std::ptrdiff_t p_begin, std::ptrdiff_t p_end, bool uniform_material,
+                        Vec3* force, Vec3* torque, std::ptrdiff_t& lo, std::ptrdiff_t& hi);
   std::vector<std::vector<Vec3>> thread_wall_force_, thread_wall_torque_;
 };
 
