@@ -80,9 +80,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   box.width_y = 1e-3 * prm.get_double("width_y_mm");
   box.height = 1e-3 * prm.get_double("height_mm");
   prm.leave_subsection();
+  const std::vector<BinderCase> cases = read_mixture_binders(prm);  // before the (slower) clump library
   const dem::CokePhase coke = read_mixture_coke(prm);
   if (!(coke.mass > 0)) throw dem::InputError("Coke/mass_g must be > 0");
-  const std::vector<BinderCase> cases = read_mixture_binders(prm);
   for (const auto& c : cases)
     if (!(c.phase.mass > 0)) throw dem::InputError("Binder/mass_g must be > 0");
   dem::CompactionProtocol protocol;

@@ -74,8 +74,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   s.grain_layer_thickness = 1e-3 * prm.get_double("grain_layer_thickness_mm");
   s.fixed_density = prm.get_double("fixed_density");
   prm.leave_subsection();
+  const std::vector<BinderCase> cases = read_mixture_binders(prm);  // before the (slower) clump library
   const dem::CokePhase coke = read_mixture_coke(prm);
-  const std::vector<BinderCase> cases = read_mixture_binders(prm);
   prm.enter_subsection("Pitch layer");
   s.pitch_layer_thickness = 1e-3 * prm.get_double("thickness_mm");
   s.pitch_layer_width_x = 1e-3 * prm.get_double("width_x_mm");

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -85,6 +86,23 @@ TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
     const Result r = anode("vbd --quiet --out " + out.string() + reference_option() + bad);
     EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty());
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+}
+
+// anode compact / penetrate (thesis 8.6.3): a Burger's set that the table does not have, or a
+// malformed case, is refused before anything is written (exit 2, the message names it).
+TEST(UnitLabScenes, CompactionAndPenetrationRefuseUnknownBinderSets) {
+  const fs::path out = fs::temp_directory_path() / "anode_lab" / "compact_bad";
+  fs::remove_all(out);
+  const fs::path library = fs::path(ANODE_REFERENCE_DIR).parent_path().parent_path() / "meshes" / "coke" / "-14+30";
+  const std::pair<std::string, std::string> cases[] = {
+      {"compact", "'Binder/cases=pitch 160'"}, {"compact", "'Binder/cases=pitch'"}, {"penetrate", "'Binder/cases=tar 150'"}};
+  for (const auto& [command, bad] : cases) {
+    const Result r = anode(command + " --quiet --out " + out.string() + " --set Coke/clump_library=" + library.string() +
+                           " --set " + bad);
+    EXPECT_EQ(r.code, 2) << command << " " << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("Binder"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << bad;
   }
 }
