@@ -66,6 +66,15 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
   const double area_cm2 = 3.14159265358979 * 1.85 * 1.85;
   EXPECT_NEAR(summary["vbd_g_cm3"], summary["sample_mass_g"] / (area_cm2 * 0.1 * summary["bed_height_mm"]), 1e-6);
   EXPECT_LE(summary["bed_height_mm"], summary["max_height_mm"]);
+  // The default top plane is the mean of the height map; the p10 and min planes lie below the
+  // envelope, ordered, and each VBD column is the mass over its own plane.
+  EXPECT_EQ(summary["bed_height_mm"], summary["bed_height_mean_mm"]);
+  EXPECT_LE(summary["bed_height_min_mm"], summary["bed_height_p10_mm"]);
+  EXPECT_LE(summary["bed_height_p10_mm"], summary["max_height_mm"]);
+  for (const std::string plane : {"mean", "p10", "min"})
+    EXPECT_NEAR(summary["vbd_" + plane + "_plane_g_cm3"],
+                summary["sample_mass_g"] / (area_cm2 * 0.1 * summary["bed_height_" + plane + "_mm"]), 1e-6)
+        << plane;
   EXPECT_GT(summary["interparticle_porosity"], 0.2);  // a poured bed of grains, not a solid
   EXPECT_LT(summary["interparticle_porosity"], 0.9);
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -81,8 +90,10 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = fs::temp_directory_path() / "anode_lab" / "vbd_bad";
   fs::remove_all(out);
-  // An unknown recipe, and a fraction whose apparent density is not given (-100+200).
-  for (const std::string bad : {" --set Sample/recipe=S9", " --set Sample/fraction=-100+200"}) {
+  // An unknown recipe, a fraction whose apparent density is not given (-100+200), an unknown
+  // top plane.
+  for (const std::string bad : {" --set Sample/recipe=S9", " --set Sample/fraction=-100+200",
+                                " --set Analysis/top_plane=lowest"}) {
     const Result r = anode("vbd --quiet --out " + out.string() + reference_option() + bad);
     EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty());
