@@ -68,6 +68,12 @@ void declare(ParameterHandler& prm) {
   prm.enter_subsection("Random");
   declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the insertion jitter and clump shapes.");
   prm.leave_subsection();
+  prm.enter_subsection("Testing");
+  declare_int(prm, "nan_after_step", 0, 0, 2147483647,
+              "Fault injection, to test the failure path: after this step body 0's velocity becomes NaN "
+              "(the run must stop at the next state check with exit code 3 and keep its last checkpoint); "
+              "0 = off.");
+  prm.leave_subsection();
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
@@ -91,6 +97,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.leave_subsection();
   prm.enter_subsection("Random");
   const std::uint64_t seed = std::uint64_t(prm.get_integer("seed"));
+  prm.leave_subsection();
+  prm.enter_subsection("Testing");
+  const std::uint64_t nan_after_step = std::uint64_t(prm.get_integer("nan_after_step"));
   prm.leave_subsection();
 
   dem::MaterialTable materials;
@@ -201,6 +210,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     while (sim.step_count() < end_step) {
       sim.step();
       const std::uint64_t k = sim.step_count();
+      if (k == nan_after_step) {  // Testing/nan_after_step: body 0 (a clump, or sphere 0)
+        if (system.n_clumps() > 0) system.clumps.velocity[0].x() = std::nan("");
+        else system.spheres.velocity[0].x() = std::nan("");
+      }
       if (k % record_every == 0) record();
       if (snapshot_every && k % snapshot_every == 0) write_snapshot();
       if (checkpoint_every && k % checkpoint_every == 0)

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "anode_runner.h"
+#include "dem/io/hdf5_file.h"
 
 namespace {
 
@@ -113,6 +114,27 @@ TEST(UnitCommandLine, BadJsonValueIsRejected) {
 }
 TEST(UnitCommandLine, TimeStepAboveCriticalIsRejectedBeforeWriting) {
   expect_rejected("dt.prm", "subsection Time\n  set time_step_s = 1e-3\nend\n", "time_step");
+}
+
+// A state that turns NaN in the middle of a run (Testing/nan_after_step = 250; the state is
+// checked every 100 steps) stops the run at the next check with exit code 3 and a message that
+// names the step and the body; the checkpoint of step 200 (one every 100 steps) is kept and
+// readable, and run.json records the failure.
+TEST(UnitCommandLine, NanInTheStateStopsTheRunAndKeepsTheLastCheckpoint) {
+  const fs::path out = fs::temp_directory_path() / ("anode_cli_nan_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const Result r = anode("pour --quiet --out " + out.string() +
+                         " --set Particles/count=100 --set Time/time_step_s=2e-6 --set Time/duration_s=0.002"
+                         " --set Output/checkpoint_interval_s=2e-4 --set Output/snapshot_interval_s=0"
+                         " --set Testing/nan_after_step=250");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("step 300"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("sphere 0 has a non-finite"), std::string::npos) << r.err;
+  ASSERT_TRUE(fs::exists(out / "checkpoint.h5"));
+  EXPECT_EQ(dem::io::Hdf5Reader(out / "checkpoint.h5").attribute_int64("step"), 200);
+  EXPECT_FALSE(fs::exists(out / "state.h5"));  // no final state of a failed run
+  EXPECT_NE(slurp(out / "run.json").find("failed"), std::string::npos);
+  fs::remove_all(out);
 }
 
 TEST(VerificationCommandLine, PourRunWritesReadableVtkAndRunRecord) {
