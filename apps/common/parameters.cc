@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 
+#include "common/command.h"
 #include "dem/core/error.h"
 
 namespace anode {
@@ -134,6 +135,22 @@ void declare_text(dealii::ParameterHandler& prm, const std::string& name, const 
 void declare_bool(dealii::ParameterHandler& prm, const std::string& name, bool value,
                   const std::string& doc) {
   prm.declare_entry(name, value ? "true" : "false", dealii::Patterns::Bool(), doc);
+}
+
+void declare_output_directory(dealii::ParameterHandler& prm, const std::string& default_directory,
+                              const std::string& help) {
+  prm.enter_subsection("Output");
+  declare_text(prm, "directory", default_directory, help);
+  prm.leave_subsection();
+}
+
+std::filesystem::path read_output_directory(dealii::ParameterHandler& prm, const CommandContext& context) {
+  prm.enter_subsection("Output");
+  const std::filesystem::path directory =
+      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
+  prm.leave_subsection();
+  if (directory.empty()) throw dem::InputError("Output/directory is empty");
+  return directory;
 }
 
 }  // namespace anode

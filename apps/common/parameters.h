@@ -4,11 +4,14 @@
 // match [0, 1]" (thrown as dem::InputError, exit code 2).
 #include <deal.II/base/parameter_handler.h>
 
+#include <filesystem>
 #include <string>
 
 #include "dem/io/json_writer.h"
 
 namespace anode {
+
+struct CommandContext;  // common/command.h
 
 /// Parses `path` (by extension: .json, else .prm) into `prm`.
 void read_parameter_file(dealii::ParameterHandler& prm, const std::string& path);
@@ -28,5 +31,12 @@ void declare_text(dealii::ParameterHandler& prm, const std::string& name, const 
                   const std::string& doc);
 void declare_bool(dealii::ParameterHandler& prm, const std::string& name, bool value,
                   const std::string& doc);
+
+/// Section "Output" with its `directory` entry only (commands without snapshots or restarts;
+/// scene_parameters.h has the full section).
+void declare_output_directory(dealii::ParameterHandler& prm, const std::string& default_directory,
+                              const std::string& help = "Output directory (created; run.json inside); --out overrides it.");
+/// Output/directory, or --out if given; throws dem::InputError if it is empty.
+std::filesystem::path read_output_directory(dealii::ParameterHandler& prm, const CommandContext& context);
 
 }  // namespace anode

@@ -103,9 +103,8 @@ dem::SimulationSettings read_time(ParameterHandler& prm, double* duration) {
 
 void declare_output(ParameterHandler& prm, const std::string& default_directory,
                     double snapshot_interval) {
+  declare_output_directory(prm, default_directory, "Output directory (created if missing); --out overrides it.");
   prm.enter_subsection("Output");
-  declare_text(prm, "directory", default_directory,
-               "Output directory (created if missing); --out overrides it.");
   declare_real(prm, "snapshot_interval_s", snapshot_interval, 0, 1e6,
                "Simulated time between VTK snapshots [s]; 0 = only the final state.");
   declare_real(prm, "checkpoint_interval_s", 0, 0, 1e6,
@@ -117,13 +116,12 @@ void declare_output(ParameterHandler& prm, const std::string& default_directory,
 
 OutputSettings read_output(ParameterHandler& prm, const CommandContext& context) {
   OutputSettings o;
+  o.directory = read_output_directory(prm, context);
   prm.enter_subsection("Output");
-  o.directory = context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
   o.snapshot_interval = prm.get_double("snapshot_interval_s");
   o.checkpoint_interval = prm.get_double("checkpoint_interval_s");
   o.restart_from = prm.get("restart_from");
   prm.leave_subsection();
-  if (o.directory.empty()) throw dem::InputError("Output/directory is empty");
   return o;
 }
 

@@ -29,9 +29,7 @@ namespace {
 using dealii::ParameterHandler;
 
 void declare(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/compact", "Output directory (created; run.json inside).");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/compact", "Output directory (created; run.json inside).");
   prm.enter_subsection("Box");
   declare_real(prm, "width_x_mm", 8, 1e-3, 1e4, "Box section, x [mm] (thesis 8).");
   declare_real(prm, "width_y_mm", 8, 1e-3, 1e4, "Box section, y [mm] (thesis 8).");
@@ -69,11 +67,7 @@ double thesis_porosity(const std::string& material, double temperature) {
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
-  prm.enter_subsection("Output");
-  const std::filesystem::path directory =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
-  if (directory.empty()) throw dem::InputError("Output/directory is empty");
+  const std::filesystem::path directory = read_output_directory(prm, context);
   dem::CompactionBox box;
   prm.enter_subsection("Box");
   box.width_x = 1e-3 * prm.get_double("width_x_mm");

@@ -33,9 +33,8 @@ namespace {
 using dealii::ParameterHandler;
 
 void declare(ParameterHandler& prm) {
+  declare_output_directory(prm, "runs/conduct", "Output directory (created if missing); --out overrides it.");
   prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/conduct",
-               "Output directory (created if missing); --out overrides it.");
   declare_bool(prm, "write_vtu", true,
                "Write the potential, conductivity and current density (conduction_000.pvtu).");
   prm.leave_subsection();
@@ -94,12 +93,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
 
   // --- Read and check everything first: bad input must fail before anything is written.
+  const std::filesystem::path directory = read_output_directory(prm, context);
   prm.enter_subsection("Output");
-  const std::filesystem::path directory =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
   const bool write_vtu = prm.get_bool("write_vtu");
   prm.leave_subsection();
-  if (directory.empty()) throw dem::InputError("Output/directory is empty");
 
   fem::conduction::ConductionParameters p;
   prm.enter_subsection("Domain");

@@ -44,9 +44,7 @@ namespace {
 using dealii::ParameterHandler;
 
 void declare(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/dsr", "Output directory (created; run.json inside).");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/dsr", "Output directory (created; run.json inside).");
   prm.enter_subsection("Sample");
   declare_real(prm, "element_radius_mm", 0.08, 1e-4, 10, "Radius of the hcp pitch spheres [mm] (thesis 0.08).");
   declare_real(prm, "diameter_mm", 2, 1e-3, 1e3, "Disc diameter [mm] (thesis 12; small by default for speed).");
@@ -115,10 +113,7 @@ std::vector<double> parse_list(const std::string& text, const std::string& entry
 
 int run(ParameterHandler& prm, const CommandContext& context) {
   // --- Read and check everything before writing anything.
-  prm.enter_subsection("Output");
-  const std::filesystem::path directory =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
+  const std::filesystem::path directory = read_output_directory(prm, context);
   dem::DsrSample sample;
   prm.enter_subsection("Sample");
   sample.element_radius = 1e-3 * prm.get_double("element_radius_mm");
@@ -143,7 +138,6 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   test.time_step_fraction = prm.get_double("time_step_fraction");
   prm.leave_subsection();
   if (frequencies.empty()) throw dem::InputError("Test/frequencies_Hz is empty");
-  if (directory.empty()) throw dem::InputError("Output/directory is empty");
   const models::BurgersParameters analytic{sample.pitch.normal.maxwell_stiffness, sample.pitch.normal.maxwell_viscosity,
                                            sample.pitch.normal.kelvin_stiffness, sample.pitch.normal.kelvin_viscosity};
   analytic.validate("Pitch");

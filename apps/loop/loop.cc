@@ -41,9 +41,7 @@ namespace {
 using dealii::ParameterHandler;
 
 void declare_loop(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/loop", "Output directory (created; run.json inside).");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/loop", "Output directory (created; run.json inside).");
   prm.enter_subsection("Data");
   declare_text(prm, "directory", "",
                "Dataset directory with measured.csv and dataset.json (--data DIR sets this).");
@@ -63,10 +61,7 @@ std::string python() {
 }
 
 int run_loop_command(ParameterHandler& prm, const CommandContext& context) {
-  prm.enter_subsection("Output");
-  const std::filesystem::path out =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
+  const std::filesystem::path out = read_output_directory(prm, context);
   prm.enter_subsection("Data");
   const std::string data = prm.get("directory");
   prm.leave_subsection();
@@ -148,9 +143,7 @@ int run_loop_command(ParameterHandler& prm, const CommandContext& context) {
 }
 
 void declare_synth(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/loop-synth", "Output directory: measured.csv, dataset.json, truth.json.");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/loop-synth", "Output directory: measured.csv, dataset.json, truth.json.");
   prm.enter_subsection("Synth");
   declare_text(prm, "family", "rheology", "rheology, resistivity or packing.");
   declare_text(prm, "effect", "",
@@ -181,10 +174,7 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 int run_synth_command(ParameterHandler& prm, const CommandContext& context) {
-  prm.enter_subsection("Output");
-  const std::filesystem::path out =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
+  const std::filesystem::path out = read_output_directory(prm, context);
   prm.enter_subsection("Synth");
   models::loop::SynthOptions o;
   const std::string family = prm.get("family");

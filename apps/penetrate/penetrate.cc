@@ -27,9 +27,7 @@ namespace {
 using dealii::ParameterHandler;
 
 void declare(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/penetrate", "Output directory (created; run.json inside).");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/penetrate", "Output directory (created; run.json inside).");
   prm.enter_subsection("Box");
   declare_real(prm, "size_x_mm", 60, 1e-3, 1e4, "Box length [mm] (thesis 60).");
   declare_real(prm, "size_y_mm", 20, 1e-3, 1e4, "Box width [mm] (thesis 20).");
@@ -59,11 +57,7 @@ void declare(ParameterHandler& prm) {
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
-  prm.enter_subsection("Output");
-  const std::filesystem::path directory =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
-  if (directory.empty()) throw dem::InputError("Output/directory is empty");
+  const std::filesystem::path directory = read_output_directory(prm, context);
   dem::PenetrationSetup s;
   prm.enter_subsection("Box");
   s.box_x = 1e-3 * prm.get_double("size_x_mm");
