@@ -12,9 +12,11 @@
 #    bodies of the gen_clumps.py template), converts the settled dumps to data files, then
 # 4. times the static packed bed in both engines from the same start file, alternating the
 #    engines (and their order between repetitions), each run under /usr/bin/time -v, and
-# 5. writes bench/results/runs.csv (every run) and bench/results/summary.md (medians, ratios).
+# 5. writes bench/results/runs.csv (every run) and bench/results/summary.md (medians, ratios),
+# 6. times the 1-thread sphere beds once more with both engines running at the same time, one
+#    per core (bench/concurrent_pair.sh), and appends those ratios to summary.md.
 #
-# Environment: REPS (default 2), WORK (default build/bench-work), STEPS_10K, STEPS_50K,
+# Environment: REPS (default 2), PAIRED_ROUNDS (default 4, 0 skips step 6), WORK (default build/bench-work), STEPS_10K, STEPS_50K,
 # STEPS_CLUMP, SETTLE_10K, SETTLE_50K, SETTLE_CLUMP (steps), MAXLOAD (wait while the 1-min load
 # average is above it before each timed run, default 1.5, at most WAITMAX s in total).
 set -euo pipefail
@@ -26,6 +28,7 @@ BIN=$ROOT/build/bench/dem_throughput
 REPS=${REPS:-2}
 MAXLOAD=${MAXLOAD:-1.5}   # wait while other processes use more than MAXLOAD - 0.5 CPUs
 WAITMAX=${WAITMAX:-600}
+PAIRED_ROUNDS=${PAIRED_ROUNDS:-4}  # rounds of bench/concurrent_pair.sh per bed (0: skip)
 if [[ -n "${QUICK:-}" ]]; then
   : "${STEPS_10K:=500}" "${STEPS_50K:=200}" "${STEPS_CLUMP:=200}"
   : "${SETTLE_10K:=20000}" "${SETTLE_50K:=2000}" "${SETTLE_CLUMP:=20000}"
@@ -72,7 +75,7 @@ settle_lig() {  # data nsteps dt outdump tag
       -var thermo 10000 -var out "$4" -log log.liggghts > out.txt 2>&1)
   grep -A1 "c_csum\|csum" "$dir/out.txt" | tail -1 | awk '{print "   settled: KE", $3, "J, contacts/atom sum", $4, ", zmax", $5}'
 }
-if [[ ! -f $D/start_10k.data || -n "${RESETTLE:-}" ]]; then
+if [[ ! -f $D/start_10k.data || ! -f $D/start_50k.data || -n "${RESETTLE:-}" ]]; then
   log "settling 10k spheres ($SETTLE_10K steps at 5e-6 s, LIGGGHTS 2 ranks)"
   settle_lig "$D/lattice_10k.data" "$SETTLE_10K" 5e-6 "$D/settled_10k.dump" s10k
   python3 "$PEERS/dump2data.py" "$D/settled_10k.dump" 20 20 "$D/start_10k.data"
@@ -179,4 +182,19 @@ python3 "$ROOT/bench/summarize.py" "$CSV" > "$RES/summary.md"
   echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg); waited for an idle machine: ${waited} s (at most $WAITMAX)"
   echo "Date: $(date -u +%Y-%m-%dT%H:%MZ)"
 } >> "$RES/summary.md"
+# ---------------------------------------------------------------- 6. one thread, at the same time
+# The single-core speed of this VM drifts by +-20 % between minutes, more than the runs above can
+# average out with a few repetitions; bench/concurrent_pair.sh runs both engines at once on the
+# two cores (swapped every round), so each ratio compares runs that saw the same host.
+if ((PAIRED_ROUNDS > 0)); then
+  {
+    echo; echo "## One thread, both engines at the same time (bench/concurrent_pair.sh, $PAIRED_ROUNDS rounds)"
+    for spec in "10k $((STEPS_10K / 2))" "50k $((STEPS_50K / 2))"; do
+      set -- $spec
+      echo; echo "$1 (LIGGGHTS $2 steps, anode-dem $((2 * $2))):"; echo '```'
+      BIN=$BIN WORK=$WORK/pair-$1 bash "$ROOT/bench/concurrent_pair.sh" "$D/start_$1.data" "$2" "$PAIRED_ROUNDS"
+      echo '```'
+    done
+  } >> "$RES/summary.md"
+fi
 cat "$RES/summary.md"

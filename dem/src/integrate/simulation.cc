@@ -501,9 +501,18 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
   const bool vector_contacts = settings_.vector_contacts;
   bool uniform_material = true;
   if constexpr (std::is_same_v<Law, ContactLaw<LinearSpringDashpot, false>>)
-    if (vector_contacts)
-      for (std::size_t i = 1; i < n && uniform_material; ++i)
-        uniform_material = s.material[i] == s.material[0];
+    if (vector_contacts) {
+      // Materials change only where spheres are added or removed, and that changes the count
+      // or forces a list build: scan once per (count, build), not every step.
+      if (uniform_for_n_ != n || uniform_for_build_ != nl.n_builds()) {
+        uniform_material_ = true;
+        for (std::size_t i = 1; i < n && uniform_material_; ++i)
+          uniform_material_ = s.material[i] == s.material[0];
+        uniform_for_n_ = n;
+        uniform_for_build_ = nl.n_builds();
+      }
+      uniform_material = uniform_material_;
+    }
   int team = 1;
 #pragma omp parallel num_threads(n_threads) if (n_threads > 1)
   {

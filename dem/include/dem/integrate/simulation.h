@@ -121,6 +121,10 @@ class Simulation {
   std::vector<std::ptrdiff_t> pair_split_;
   std::size_t split_build_ = std::size_t(-1);
   void balance_pairs(int n_threads);
+  // Whether every sphere has the same material (the SIMD loop then fills the parameter lanes
+  // once), for the sphere count and list build it was computed at.
+  bool uniform_material_ = true;
+  std::size_t uniform_for_n_ = std::size_t(-1), uniform_for_build_ = std::size_t(-1);
   void linear_pair_loop(std::ptrdiff_t p_begin, std::ptrdiff_t p_end, bool uniform_material,
                         Vec3* force, Vec3* torque, std::ptrdiff_t& lo, std::ptrdiff_t& hi);
   std::vector<std::vector<Vec3>> thread_wall_force_, thread_wall_torque_;
