@@ -444,19 +444,35 @@ void Simulation::linear_pair_loop(std::ptrdiff_t p_begin, std::ptrdiff_t p_end, 
       if (!uniform_material) set_parameters(k, materials.pair(s.material[i], s.material[j]));
     }
     evaluate_linear_block(b, c, dt);
+    // Scatter. Pairs come sorted by i, and no pair of a run of equal i has that i as its j
+    // (j > i), so the run's force and torque on i stay in registers, added in the same order
+    // as one by one: the sums are bit-identical.
+    index_t cur = c > 0 ? bi[0] : 0;
+    Vec3 f_cur = c > 0 ? force[cur] : Vec3::Zero(), t_cur = c > 0 ? torque[cur] : Vec3::Zero();
     for (int k = 0; k < c; ++k) {
       const index_t i = bi[k], j = bj[k];
+      if (i != cur) {
+        force[cur] = f_cur;
+        torque[cur] = t_cur;
+        cur = i;
+        f_cur = force[i];
+        t_cur = torque[i];
+      }
       real* h = history + std::size_t(touching_pair[k]) * hs;
       h[0] = b.hx[k];
       h[1] = b.hy[k];
       h[2] = b.hz[k];
       const Vec3 f(b.fx[k], b.fy[k], b.fz[k]);
-      force[i] += f;
+      f_cur += f;
       force[j] -= f;
-      torque[i] += Vec3(b.tix[k], b.tiy[k], b.tiz[k]);
+      t_cur += Vec3(b.tix[k], b.tiy[k], b.tiz[k]);
       torque[j] -= Vec3(b.tjx[k], b.tjy[k], b.tjz[k]);
       lo = std::min(lo, std::ptrdiff_t(std::min(i, j)));
       hi = std::max(hi, std::ptrdiff_t(std::max(i, j)) + 1);
+    }
+    if (c > 0) {
+      force[cur] = f_cur;
+      torque[cur] = t_cur;
     }
   }
 }
