@@ -47,9 +47,19 @@ void declare(ParameterHandler& prm) {
   prm.leave_subsection();
   prm.enter_subsection("Protocol");
   declare_real(prm, "stress_kPa", 80, 1e-9, 1e6, "Plate stress [kPa] (thesis 80).");
-  declare_real(prm, "duration_s", 0.5, 1e-9, 1e4, "Pushing time [s] (the thesis does not give one).");
+  declare_choice(prm, "push", "speed_limited", "speed_limited|stress",
+                 "speed_limited: push for duration_s with a servo at its speed cap (session 5); stress: push the "
+                 "pitch against the grains and the lid until the plate stress reaches stress_kPa, then hold it "
+                 "for hold_time_s (docs/rheology.md section 8).");
+  declare_real(prm, "duration_s", 0.5, 1e-9, 1e4,
+               "speed_limited: pushing time [s] (the thesis does not give one); stress: longest time to reach the stress.");
   declare_real(prm, "max_plate_speed_m_per_s", 0.05, 1e-9, 1e3, "Largest plate speed [m/s].");
-  declare_real(prm, "servo_gain_m_per_s_Pa", 0, 0, 1e3, "Servo gain; 0 = max speed / stress (full speed at zero load).");
+  declare_real(prm, "servo_gain_m_per_s_Pa", 0, 0, 1e3,
+               "Servo gain; 0 = speed_limited: max speed / stress (full speed at zero load); stress: A / (K tau), "
+               "K the pitch layer's Maxwell stiffness.");
+  declare_real(prm, "servo_response_time_s", 2e-3, 1e-9, 1e3, "stress push: tau of the automatic gain [s].");
+  declare_real(prm, "hold_time_s", 0.05, 1e-9, 1e4, "stress push: time the stress is held once reached [s].");
+  declare_real(prm, "stress_tolerance", 0.05, 1e-6, 0.99, "stress push: |stress / target - 1| band [-].");
   declare_real(prm, "time_step_fraction", 0.2, 1e-4, 0.5, "Time step / critical step.");
   declare_real(prm, "history_interval_s", 5e-3, 1e-9, 1e3, "Interval of the history rows [s].");
   declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the grain sizes, shapes and placement.");
@@ -81,6 +91,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   s.duration = prm.get_double("duration_s");
   s.max_plate_speed = prm.get_double("max_plate_speed_m_per_s");
   s.servo_gain = prm.get_double("servo_gain_m_per_s_Pa");
+  s.push = prm.get("push") == "stress" ? dem::PenetrationSetup::Push::stress : dem::PenetrationSetup::Push::speed_limited;
+  s.servo_response_time = prm.get_double("servo_response_time_s");
+  s.hold_time = prm.get_double("hold_time_s");
+  s.stress_tolerance = prm.get_double("stress_tolerance");
   s.time_step_fraction = prm.get_double("time_step_fraction");
   s.record_interval = prm.get_double("history_interval_s");
   s.seed = std::uint64_t(prm.get_integer("seed"));
@@ -92,7 +106,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::io::CsvTable summary({"material", "temperature_C", "elements", "grains", "grain_spheres", "grain_bottom_mm",
                              "grain_top_mm", "penetrated", "through_layer", "pitch_coke_contacts",
                              "pitch_coke_sphere_contacts", "plate_height_mm", "stress_mean_kPa",
-                             "max_grain_displacement_m", "time_step_s", "steps", "wall_time_s"});
+                             "max_grain_displacement_m", "time_step_s", "steps", "wall_time_s", "stress_max_kPa",
+                             "reach_time_s", "reach_plate_height_mm", "reach_penetrated", "reach_pitch_coke_contacts",
+                             "hold_time_s", "hold_stress_mean_kPa", "hold_stress_sd_kPa", "hold_stress_min_kPa",
+                             "hold_stress_max_kPa", "hold_within_tolerance", "hold_plate_travel_mm"});
   std::cout << std::setprecision(4);
   dem::io::Progress progress("penetrate", double(cases.size()), context.quiet);
   for (std::size_t k = 0; k < cases.size(); ++k) {
@@ -105,7 +122,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                                    r.grain_bottom * 1e3, r.grain_top * 1e3, double(r.penetrated),
                                    double(r.above_layer), double(r.pitch_coke_contacts),
                                    double(r.pitch_coke_sphere_contacts), r.plate_height * 1e3, r.stress_mean * 1e-3,
-                                   r.max_grain_displacement, r.time_step, double(r.steps), wall});
+                                   r.max_grain_displacement, r.time_step, double(r.steps), wall,
+                                   r.stress_max * 1e-3, r.reach_time, r.reach_plate_height * 1e3,
+                                   double(r.reach_penetrated), double(r.reach_pitch_coke_contacts), r.hold_time,
+                                   r.hold_stress_mean * 1e-3, r.hold_stress_sd * 1e-3, r.hold_stress_min * 1e-3,
+                                   r.hold_stress_max * 1e-3, r.hold_within_tolerance, r.hold_plate_travel * 1e3});
     const std::string stem = "history_" + c.material + "_" + std::to_string(int(std::lround(c.temperature_C))) + ".csv";
     dem::io::CsvTable history({"time_s", "plate_height_mm", "stress_kPa", "penetrated", "pitch_coke_contacts",
                                "pitch_coke_sphere_contacts"});
@@ -123,6 +144,13 @@ int run(ParameterHandler& prm, const CommandContext& context) {
               << r.plate_height * 1e3 << " mm, stress " << r.stress_mean * 1e-3 << " kPa, grains moved "
               << r.max_grain_displacement << " m, " << std::setprecision(3) << wall << " s wall\n"
               << std::setprecision(4);
+    if (s.push == dem::PenetrationSetup::Push::stress)
+      std::cout << "  stress push: " << s.top_stress * 1e-3 << " kPa reached at t = " << r.reach_time << " s (plate at "
+                << r.reach_plate_height * 1e3 << " mm, penetrated " << r.reach_penetrated << ", pitch-coke contacts "
+                << r.reach_pitch_coke_contacts << "), held " << r.hold_time << " s: " << r.hold_stress_mean * 1e-3
+                << " +- " << r.hold_stress_sd * 1e-3 << " kPa (min " << r.hold_stress_min * 1e-3 << ", max "
+                << r.hold_stress_max * 1e-3 << "), " << 100 * r.hold_within_tolerance << " % of the hold within "
+                << 100 * s.stress_tolerance << " %, plate crept " << r.hold_plate_travel * 1e3 << " mm\n";
   }
   summary.write(dir.file("summary.csv"),
                 {"anode penetrate: penetrated = element centre above the lowest point of the grain layer"});

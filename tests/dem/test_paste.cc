@@ -374,5 +374,83 @@ TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
               (unsigned long long)r.steps);
 }
 
+PenetrationSetup tiny_penetration() {
+  PenetrationSetup s;
+  s.box_x = 12e-3;
+  s.box_y = 6e-3;
+  s.box_z = 14e-3;
+  s.grains = 3;
+  s.grain_layer_centre = 7.5e-3;
+  s.grain_layer_thickness = 3e-3;
+  s.pitch_layer_thickness = 4.8e-3;
+  return s;
+}
+
+// The stress push on the tiny sample with the lid at 10 mm: the plate runs at its cap (0.1 m/s)
+// while the pitch (150 C) flows around the three fixed grains, meets the grains (the pitch alone
+// carries about Km = 1.2 kPa, not 80), and the PI servo then holds 80 kPa on the grains for
+// 0.03 s: mean within 1 %, every step within 5 %, the plate at rest on the grains, and the
+// grains moved by less than 10 nm (2.5e-5 element radii) under the 5.8 N.
+TEST(VerificationPenetration, StressPushHoldsTheTargetWhileGrainsStayFixed) {
+  PenetrationSetup s = tiny_penetration();
+  s.box_z = 10e-3;
+  s.push = PenetrationSetup::Push::stress;
+  s.top_stress = 80e3;
+  s.duration = 0.3;
+  s.max_plate_speed = 0.1;
+  s.hold_time = 0.03;
+  s.stress_tolerance = 0.05;
+  CokePhase coke = small_coke(0);
+  coke.diameter_min = 1.5e-3;
+  coke.diameter_max = 2e-3;
+  const PenetrationResult r = run_penetration(s, coke, pitch150(0.4e-3, 0));
+  EXPECT_GT(r.reach_time, 0);
+  EXPECT_LT(r.reach_time, s.duration);
+  EXPECT_NEAR(r.hold_time, s.hold_time, r.time_step);
+  EXPECT_NEAR(r.hold_stress_mean / s.top_stress, 1, 0.01);
+  EXPECT_LT(r.hold_stress_sd / s.top_stress, 0.01);
+  EXPECT_EQ(r.hold_within_tolerance, 1.0);
+  EXPECT_GT(r.hold_stress_min, 0.95 * s.top_stress);
+  EXPECT_LT(r.hold_stress_max, 1.05 * s.top_stress);
+  EXPECT_LT(std::abs(r.hold_plate_travel), 0.02e-3);
+  EXPECT_GT(r.reach_plate_height, r.grain_bottom - 0.4e-3);  // the plate is at the grains
+  EXPECT_LT(r.max_grain_displacement, 1e-8);
+  EXPECT_GT(r.penetrated, 0u);
+  EXPECT_GE(r.penetrated, r.reach_penetrated);
+  std::printf("tiny stress push: reached %.4g Pa at t = %.4g s (plate %.4g mm), held %.4g s: %.4g +- %.3g Pa "
+              "(%.1f %% within 5 %%), crept %.3g mm, penetrated %zu, contacts %zu, grains moved %.3g m\n",
+              s.top_stress, r.reach_time, r.reach_plate_height * 1e3, r.hold_time, r.hold_stress_mean,
+              r.hold_stress_sd, 100 * r.hold_within_tolerance, r.hold_plate_travel * 1e3, r.penetrated,
+              r.pitch_coke_contacts, r.max_grain_displacement);
+}
+
+// Bad input of the stress push: a negative target or no hold is refused before anything runs
+// (InputError); 80 kPa (65 Km at 150 C: only the fixed grains can carry it) with an approach too
+// short for the plate to reach the grains (0.1 m/s for 0.02 s: 2 mm, grains from 6 mm) stops
+// with a SimulationError that names the largest stress reached.
+TEST(UnitPenetration, StressPushRefusesANegativeOrUnreachableTarget) {
+  CokePhase coke = small_coke(0);
+  coke.diameter_min = 1.5e-3;
+  coke.diameter_max = 2e-3;
+  PenetrationSetup s = tiny_penetration();
+  s.push = PenetrationSetup::Push::stress;
+  s.top_stress = -80e3;
+  EXPECT_THROW(run_penetration(s, coke, pitch150(0.4e-3, 0)), InputError);
+  s.top_stress = 80e3;
+  s.hold_time = 0;
+  EXPECT_THROW(run_penetration(s, coke, pitch150(0.4e-3, 0)), InputError);
+  s.hold_time = 0.01;
+  s.box_z = 10e-3;
+  s.max_plate_speed = 0.1;
+  s.duration = 0.02;
+  try {
+    run_penetration(s, coke, pitch150(0.4e-3, 0));
+    ADD_FAILURE() << "80 kPa on the tiny sample was reached in 0.02 s";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("did not reach 80 kPa"), std::string::npos) << e.what();
+    std::printf("unreachable: %s\n", e.what());
+  }
+}
+
 }  // namespace
 }  // namespace dem

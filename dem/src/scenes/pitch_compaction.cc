@@ -45,7 +45,9 @@ void validate_phases(const CokePhase& coke, const BinderPhase& binder, bool need
 // Materials: 0 coke (linear, pair k = contact_stiffness by the series rule), 1 binder
 // (Burger's), 2 wall (coke-wall pair overridden to k and the wall friction; binder-wall
 // Burger's with the binder's values). `coke_density` is the dynamics density of the grains.
-MaterialTable make_materials(const CokePhase& coke, const BinderPhase& binder, real coke_density) {
+// `coke_wall_restitution` < 0: the coke's restitution.
+MaterialTable make_materials(const CokePhase& coke, const BinderPhase& binder, real coke_density,
+                             real coke_wall_restitution = -1) {
   MaterialTable table;
   Material c;
   c.name = "coke";
@@ -72,6 +74,7 @@ MaterialTable make_materials(const CokePhase& coke, const BinderPhase& binder, r
   cw.material_b = "wall";
   cw.normal_stiffness = cw.tangential_stiffness = coke.contact_stiffness;
   cw.friction = coke.wall_friction;
+  if (coke_wall_restitution >= 0) cw.restitution = coke_wall_restitution;
   table.add_override(cw);
   table.finalize();
   return table;
@@ -399,6 +402,12 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
                          " grains, pitch layer ", p.pitch_layer_thickness, " m, stress ", p.top_stress, " Pa, duration ",
                          p.duration, " s: need positive sizes, >= 1 grain, a layer of at least one element, "
                          "overlap in [0, 0.2), time step fraction in (0, 0.5]"));
+  const bool stress_push = p.push == PenetrationSetup::Push::stress;
+  if (stress_push && (!(p.hold_time > 0) || !(p.servo_response_time > 0) ||
+                      !(p.stress_tolerance > 0 && p.stress_tolerance < 1)))
+    throw InputError(cat("penetration, stress push: hold time ", p.hold_time, " s, servo response time ",
+                         p.servo_response_time, " s, tolerance ", p.stress_tolerance,
+                         ": need hold and response time > 0, tolerance in (0, 1)"));
   const real slab_lo = p.grain_layer_centre - 0.5 * p.grain_layer_thickness;
   const real slab_hi = p.grain_layer_centre + 0.5 * p.grain_layer_thickness;
   if (!(slab_lo > p.pitch_layer_thickness) || !(slab_hi < p.box_z))
@@ -438,7 +447,10 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
       throw InputError(cat("penetration: grain ", shapes.size() + 1, " of ", p.grains, " does not fit the slab of ",
                            p.grain_layer_thickness * 1e3, " mm; thicken it or use fewer or smaller grains"));
   }
-  const MaterialTable materials = make_materials(coke, pitch, p.fixed_density);
+  // The plate against a fixed grain: undamped (restitution 1). The damping of a restitution < 1
+  // scales with sqrt(m k), and with the fixed grains' 1e15 kg/m^3 it would put ~1e4 N on the
+  // plate at 0.1 m/s (seen as 1e5 kPa spikes when a stress push first meets the grains).
+  const MaterialTable materials = make_materials(coke, pitch, p.fixed_density, 1.0);
   ParticleSystem system(materials, 1.0);
   for (std::size_t c = 0; c < shapes.size(); ++c) system.add_clump(shapes[c], ids[c], positions[c], orientations[c], 0);
   PenetrationResult out;
@@ -479,7 +491,23 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
   m.target_stress = p.top_stress;
   m.area = p.box_x * p.box_y;
   m.max_speed = p.max_plate_speed;
-  m.servo_gain = p.servo_gain > 0 ? p.servo_gain : p.max_plate_speed / p.top_stress;
+  if (!stress_push) {
+    m.servo_gain = p.servo_gain > 0 ? p.servo_gain : p.max_plate_speed / p.top_stress;
+  } else {
+    // Gain A / (K tau), K the stiffest resistance the plate meets: the pitch layer's
+    // instantaneous (Maxwell) stiffness (nx ny columns of nz contacts of 4 R Km in series) or
+    // one fixed grain touching the plate (the coke-wall pair, k = contact_stiffness), whichever
+    // is larger, so that the loop stays stable once the pitch has flowed aside and the grains
+    // carry the plate; the integral (10 tau) supplies the creep speed.
+    const real k_column = 4 * r * pitch.burgers.normal.maxwell_stiffness / real(nz);
+    const real k_resist = std::max(real(nx) * real(ny) * k_column, coke.contact_stiffness);
+    m.servo_gain = p.servo_gain > 0 ? p.servo_gain : m.area / (k_resist * p.servo_response_time);
+    m.servo_integral_time = 10 * p.servo_response_time;
+    // Approach at the speed cap: the integral starts full and is reset (walls/wall.cc) when the
+    // stress first passes the target; from then on the PI servo holds it.
+    m.servo_integral = p.max_plate_speed;
+  }
+  out.servo_gain = m.servo_gain;
   walls[0].motion() = m;
   Simulation sim(system, std::move(walls), settings);
   sim.setup();
@@ -495,14 +523,82 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
     out.history.push_back(rec);
   };
   record();
-  for (std::uint64_t k = 0; k < n_steps; ++k) {
-    sim.step();
-    if (k >= n_steps / 2) {
-      stress_sum += sim.walls()[0].normal_stress();
-      ++stress_n;
+  const real target = p.top_stress;
+  auto state_check = [&] {
+    for (std::size_t i = 0; i < system.n_spheres(); ++i)
+      if (!std::isfinite(system.spheres.position[i].squaredNorm()))
+        throw SimulationError(cat("penetration: non-finite state at t = ", sim.time(), " s (sphere ", i,
+                                  "); plate at ", wall_height(sim.walls()[0]) * 1e3, " mm, stress ",
+                                  sim.walls()[0].normal_stress() * 1e-3, " kPa"));
+  };
+  if (!stress_push) {
+    for (std::uint64_t k = 0; k < n_steps; ++k) {
+      sim.step();
+      out.stress_max = std::max(out.stress_max, sim.walls()[0].normal_stress());
+      if (k >= n_steps / 2) {
+        stress_sum += sim.walls()[0].normal_stress();
+        ++stress_n;
+      }
+      if ((k + 1) % every == 0) record();
+      if (progress && k % 500 == 0) progress(double(k) / double(n_steps));
     }
-    if ((k + 1) % every == 0) record();
-    if (progress && k % 500 == 0) progress(double(k) / double(n_steps));
+  } else {
+    // Approach: up to `duration` until the stress first reaches the band's lower edge.
+    const std::uint64_t n_hold = std::max<std::uint64_t>(1, std::uint64_t(std::llround(p.hold_time / settings.time_step)));
+    const double total = double(n_steps + n_hold);
+    std::uint64_t k = 0;
+    for (; k < n_steps; ++k) {
+      sim.step();
+      const real sigma = sim.walls()[0].normal_stress();
+      out.stress_max = std::max(out.stress_max, sigma);
+      if ((k + 1) % every == 0) {
+        record();
+        state_check();
+      }
+      if (progress && k % 500 == 0) progress(double(k) / total);
+      if (sigma >= (1 - p.stress_tolerance) * target) break;
+    }
+    if (k == n_steps) {
+      state_check();
+      throw SimulationError(cat("penetration: the plate stress did not reach ", target * 1e-3, " kPa (within ",
+                                p.stress_tolerance * 100, " %) in ", p.duration, " s: largest ", out.stress_max * 1e-3,
+                                " kPa, plate at ", wall_height(sim.walls()[0]) * 1e3, " mm; ",
+                                "the pitch carries about Km = ", pitch.burgers.normal.maxwell_stiffness * 1e-3,
+                                " kPa (its Maxwell springs), a larger stress only once the plate meets the fixed grains (lowest at ",
+                                out.grain_bottom * 1e3, " mm; docs/rheology.md section 8): lengthen Protocol/duration_s, "
+                                "raise the plate speed, or lower Protocol/stress_kPa"));
+    }
+    out.reach_time = sim.time();
+    out.reach_plate_height = wall_height(sim.walls()[0]);
+    count_penetration(system, pitch_material, out.grain_bottom, out.grain_top, &out.reach_penetrated, nullptr,
+                      &out.reach_pitch_coke_contacts, nullptr);
+    // Hold: the servo keeps the target while the pitch creeps.
+    real sq = 0;
+    std::uint64_t within = 0;
+    out.hold_stress_min = std::numeric_limits<real>::infinity();
+    out.hold_stress_max = -std::numeric_limits<real>::infinity();
+    for (std::uint64_t h = 0; h < n_hold; ++h) {
+      sim.step();
+      const real sigma = sim.walls()[0].normal_stress();
+      out.stress_max = std::max(out.stress_max, sigma);
+      stress_sum += sigma;
+      sq += sigma * sigma;
+      ++stress_n;
+      if (std::abs(sigma / target - 1) <= p.stress_tolerance) ++within;
+      out.hold_stress_min = std::min(out.hold_stress_min, sigma);
+      out.hold_stress_max = std::max(out.hold_stress_max, sigma);
+      if ((h + 1) % every == 0) {
+        record();
+        state_check();
+      }
+      if (progress && h % 500 == 0) progress((double(k) + double(h)) / total);
+    }
+    state_check();
+    out.hold_time = real(n_hold) * settings.time_step;
+    out.hold_stress_mean = stress_sum / real(stress_n);
+    out.hold_stress_sd = std::sqrt(std::max<real>(0, sq / real(stress_n) - out.hold_stress_mean * out.hold_stress_mean));
+    out.hold_within_tolerance = real(within) / real(n_hold);
+    out.hold_plate_travel = wall_height(sim.walls()[0]) - out.reach_plate_height;
   }
   out.steps = sim.step_count();
   count_penetration(system, pitch_material, out.grain_bottom, out.grain_top, &out.penetrated, &out.above_layer,

@@ -134,9 +134,20 @@ struct PenetrationSetup {
   real pitch_layer_width_x = 0;        ///< lattice extent [m]; 0 = the box
   real pitch_layer_width_y = 0;
   real top_stress = 80e3;              ///< [Pa] on the plate area
-  real duration = 0.5;                 ///< pushing time [s]
+  /// speed_limited: a fixed pushing time (`duration`) with a servo whose speed cap binds (the
+  /// stress is whatever the pitch's drag gives; session 5). stress: the plate (PI servo, speed
+  /// <= max_plate_speed) pushes the pitch against the fixed grains and the lid until the plate
+  /// stress first reaches top_stress (1 - stress_tolerance) (within `duration`, else
+  /// SimulationError), then holds top_stress for `hold_time` (docs/rheology.md section 8).
+  enum class Push { speed_limited, stress };
+  Push push = Push::speed_limited;
+  real duration = 0.5;                 ///< speed_limited: pushing time; stress: longest approach [s]
   real max_plate_speed = 0.05;         ///< [m/s]
-  real servo_gain = 0;                 ///< [m/(s Pa)]; 0 = max_plate_speed / top_stress
+  real servo_gain = 0;                 ///< [m/(s Pa)]; 0 = speed_limited: max_plate_speed / top_stress,
+                                       ///< stress: A / (K tau) with K the pitch layer's Maxwell stiffness
+  real servo_response_time = 2e-3;     ///< stress push, automatic gain: tau [s]
+  real hold_time = 0.05;               ///< stress push: hold after the target is reached [s]
+  real stress_tolerance = 0.05;        ///< stress push: |sigma / target - 1| band [-]
   real time_step_fraction = 0.2;
   real record_interval = 5e-3;         ///< [s]
   std::uint64_t seed = 1;
@@ -157,8 +168,19 @@ struct PenetrationResult {
   std::size_t pitch_coke_contacts = 0;   ///< touching (element, grain) pairs
   std::size_t pitch_coke_sphere_contacts = 0;  ///< touching (element, member sphere) pairs
   real plate_height = 0;                 ///< final [m]
-  real stress_mean = 0;                  ///< over the last half [Pa]
+  real stress_mean = 0;                  ///< speed_limited: over the last half; stress: over the hold [Pa]
   real max_grain_displacement = 0;       ///< largest displacement of a grain centre [m]
+  real stress_max = 0;                   ///< largest plate stress seen [Pa]
+  real servo_gain = 0;                   ///< [m/(s Pa)]
+  // Stress push only (zero otherwise):
+  real reach_time = 0;                   ///< first time the stress reached (1 - tol) target [s]
+  real reach_plate_height = 0;           ///< plate height then [m]
+  std::size_t reach_penetrated = 0, reach_pitch_coke_contacts = 0;  ///< counts then
+  real hold_time = 0;                    ///< [s]
+  real hold_stress_mean = 0, hold_stress_sd = 0;  ///< plate stress over the hold [Pa]
+  real hold_stress_min = 0, hold_stress_max = 0;  ///< [Pa]
+  real hold_within_tolerance = 0;        ///< fraction of the hold steps within the band
+  real hold_plate_travel = 0;            ///< plate creep over the hold [m]
   std::vector<PenetrationRecord> history;
 };
 
