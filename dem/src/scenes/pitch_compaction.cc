@@ -524,6 +524,17 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
   };
   record();
   const real target = p.top_stress;
+  // A failed step names the push's state (the plate, its stress, reached or not).
+  auto step = [&] {
+    try {
+      sim.step();
+    } catch (const SimulationError& e) {
+      throw SimulationError(cat(e.what(), " [penetration: plate at ", wall_height(sim.walls()[0]) * 1e3,
+                                " mm, plate stress ", sim.walls()[0].normal_stress() * 1e-3, " kPa, ",
+                                out.reach_time > 0 ? "holding since t = " : "approaching",
+                                out.reach_time > 0 ? std::to_string(out.reach_time) + " s" : std::string(), "]"));
+    }
+  };
   auto state_check = [&] {
     for (std::size_t i = 0; i < system.n_spheres(); ++i)
       if (!std::isfinite(system.spheres.position[i].squaredNorm()))
@@ -533,7 +544,7 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
   };
   if (!stress_push) {
     for (std::uint64_t k = 0; k < n_steps; ++k) {
-      sim.step();
+      step();
       out.stress_max = std::max(out.stress_max, sim.walls()[0].normal_stress());
       if (k >= n_steps / 2) {
         stress_sum += sim.walls()[0].normal_stress();
@@ -548,7 +559,7 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
     const double total = double(n_steps + n_hold);
     std::uint64_t k = 0;
     for (; k < n_steps; ++k) {
-      sim.step();
+      step();
       const real sigma = sim.walls()[0].normal_stress();
       out.stress_max = std::max(out.stress_max, sigma);
       if ((k + 1) % every == 0) {
@@ -578,7 +589,7 @@ PenetrationResult run_penetration(const PenetrationSetup& setup, const CokePhase
     out.hold_stress_min = std::numeric_limits<real>::infinity();
     out.hold_stress_max = -std::numeric_limits<real>::infinity();
     for (std::uint64_t h = 0; h < n_hold; ++h) {
-      sim.step();
+      step();
       const real sigma = sim.walls()[0].normal_stress();
       out.stress_max = std::max(out.stress_max, sigma);
       stress_sum += sigma;
