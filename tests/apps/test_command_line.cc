@@ -19,6 +19,7 @@
 #include <sstream>
 #include <string>
 
+#include "../scratch_dir.h"
 #include "anode_runner.h"
 #include "dem/io/hdf5_file.h"
 
@@ -58,9 +59,14 @@ std::vector<std::string> command_names() {
   return names;
 }
 
+// One scratch directory per test process, removed when the program ends (also after a failure).
+const fs::path& scratch() {
+  static const anode_test::ScratchDir dir("anode_command_line");
+  return dir.path();
+}
+
 fs::path write_file(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / "anode_cli" / name;
-  fs::create_directories(p.parent_path());
+  const fs::path p = scratch() / name;
   std::ofstream(p) << text;
   return p;
 }
@@ -88,7 +94,7 @@ TEST(UnitCommandLine, HelpListsCommandsAndEachHasHelpAndTemplate) {
 // no output behind.
 void expect_rejected(const std::string& file_name, const std::string& text,
                      const std::string& entry) {
-  const fs::path out = fs::temp_directory_path() / "anode_cli" / ("out_" + file_name);
+  const fs::path out = scratch() / ("out_" + file_name);
   fs::remove_all(out);
   const fs::path prm = write_file(file_name, text);
   const Result r = anode("pour " + prm.string() + " --out " + out.string() + " --quiet");
@@ -121,7 +127,7 @@ TEST(UnitCommandLine, TimeStepAboveCriticalIsRejectedBeforeWriting) {
 // names the step and the body; the checkpoint of step 200 (one every 100 steps) is kept and
 // readable, and run.json records the failure.
 TEST(UnitCommandLine, NanInTheStateStopsTheRunAndKeepsTheLastCheckpoint) {
-  const fs::path out = fs::temp_directory_path() / ("anode_cli_nan_" + std::to_string(::getpid()));
+  const fs::path out = scratch() / "nan";
   fs::remove_all(out);
   const Result r = anode("pour --quiet --out " + out.string() +
                          " --set Particles/count=100 --set Time/time_step_s=2e-6 --set Time/duration_s=0.002"
@@ -138,7 +144,7 @@ TEST(UnitCommandLine, NanInTheStateStopsTheRunAndKeepsTheLastCheckpoint) {
 }
 
 TEST(VerificationCommandLine, PourRunWritesReadableVtkAndRunRecord) {
-  const fs::path out = fs::temp_directory_path() / "anode_cli" / "pour_run";
+  const fs::path out = scratch() / "pour_run";
   fs::remove_all(out);
   const Result r = anode(
       "pour --quiet --out " + out.string() +

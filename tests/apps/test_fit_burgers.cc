@@ -16,6 +16,7 @@
 
 #include "models/burgers_fit.h"
 
+#include "../scratch_dir.h"
 #include "anode_runner.h"
 
 namespace {
@@ -29,10 +30,10 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-fs::path scratch() {
-  const fs::path dir = fs::temp_directory_path() / ("anode_fit_burgers_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+// One scratch directory per test process, removed when the program ends (also after a failure).
+const fs::path& scratch() {
+  static const anode_test::ScratchDir dir("anode_fit_burgers");
+  return dir.path();
 }
 
 using anode_test::Result;

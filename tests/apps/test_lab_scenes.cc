@@ -19,11 +19,18 @@
 #include <sstream>
 #include <string>
 
+#include "../scratch_dir.h"
 #include "anode_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+
+// One scratch directory per test process, removed when the program ends (also after a failure).
+const fs::path& scratch() {
+  static const anode_test::ScratchDir dir("anode_lab");
+  return dir.path();
+}
 
 using anode_test::Result;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
@@ -49,7 +56,7 @@ std::string reference_option() {
 }
 
 TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
-  const fs::path out = fs::temp_directory_path() / "anode_lab" / "vbd_small";
+  const fs::path out = scratch() / "vbd_small";
   fs::remove_all(out);
   const Result r = anode("vbd --quiet --out " + out.string() + reference_option() +
                          " --set Sample/fraction=-4+8 --set Sample/sample_mass_g=1"
@@ -88,7 +95,7 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
 }
 
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
-  const fs::path out = fs::temp_directory_path() / "anode_lab" / "vbd_bad";
+  const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
   // An unknown recipe, a fraction whose apparent density is not given (-100+200), an unknown
   // top plane.
@@ -104,7 +111,7 @@ TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
 // anode compact / penetrate (thesis 8.6.3): a Burger's set that the table does not have, or a
 // malformed case, is refused before anything is written (exit 2, the message names it).
 TEST(UnitLabScenes, CompactionAndPenetrationRefuseUnknownBinderSets) {
-  const fs::path out = fs::temp_directory_path() / "anode_lab" / "compact_bad";
+  const fs::path out = scratch() / "compact_bad";
   fs::remove_all(out);
   const fs::path library = fs::path(ANODE_REFERENCE_DIR).parent_path().parent_path() / "meshes" / "coke" / "-14+30";
   const std::pair<std::string, std::string> cases[] = {

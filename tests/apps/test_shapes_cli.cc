@@ -13,6 +13,7 @@
 
 #include "dem/particles/clump_library.h"
 
+#include "../scratch_dir.h"
 #include "anode_runner.h"
 
 namespace {
@@ -30,8 +31,7 @@ using anode_test::Result;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
 
 TEST(VerificationShapesCommand, GenerateIsDeterministicAndConvertLoads) {
-  const fs::path root = fs::temp_directory_path() / ("anode_shapes_lib_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const anode_test::ScratchDir root("anode_shapes_lib");  // removed at the end, also after a failure
   const std::string set = " --quiet --set Library/fractions=-8+14 --set Library/shapes_per_fraction=3";
   Result r = anode("shapes generate --out " + (root / "a").string() + set);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -63,7 +63,6 @@ TEST(VerificationShapesCommand, GenerateIsDeterministicAndConvertLoads) {
     // mm grains of -8+14: volume-equivalent diameter sqrt(1.41 * 2.38) mm.
     EXPECT_NEAR(std::cbrt(6 * s.mesh_volume / M_PI), std::sqrt(1.41e-3 * 2.38e-3), 1e-8);
   }
-  fs::remove_all(root);
 }
 
 TEST(UnitShapesCommand, BadInputExitsWithTwoAndWritesNothing) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "../scratch_dir.h"
 #include "anode_runner.h"
 
 namespace {
@@ -63,8 +64,7 @@ std::string small_bed(std::uint64_t seed) {
 }
 
 TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesModelEffects) {
-  const fs::path root = fs::temp_directory_path() / ("anode_study_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const anode_test::ScratchDir root("anode_study");  // removed at the end, also after a failure
   const Result run = anode("study --quiet --out " + (root / "run").string() + small_bed(1));
   ASSERT_EQ(run.code, 0) << run.err;
   const auto ran = csv_rows(root / "run" / "summary.csv");
@@ -112,7 +112,6 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
   EXPECT_EQ(open.code, 2) << open.err;
   EXPECT_NE(open.err.find("no percolating path"), std::string::npos) << open.err;
   EXPECT_FALSE(fs::exists(root / "open"));
-  fs::remove_all(root);
 }
 
 }  // namespace

@@ -14,12 +14,15 @@
 #include "dem/io/progress.h"
 #include "dem/io/run_directory.h"
 
+#include "../scratch_dir.h"
+
 namespace dem::io {
 namespace {
 
+// Files in one scratch directory per test process, removed when the program ends (also after a
+// failure).
 std::filesystem::path scratch(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "anode_io_tests";
-  std::filesystem::create_directories(dir);
+  static const anode_test::ScratchDir dir("anode_io_tests");
   return dir / name;
 }
 

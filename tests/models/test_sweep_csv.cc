@@ -1,6 +1,5 @@
 // Reading frequency sweeps: every malformed file is refused with its line and column.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,13 +8,16 @@
 #include "dem/core/error.h"
 #include "models/sweep_csv.h"
 
+#include "../scratch_dir.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
+// The files go to one scratch directory per test process, removed when the program ends (also
+// after a failure).
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("anode_sweep_csv_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const anode_test::ScratchDir dir("anode_sweep_csv");
   std::ofstream(dir / name) << text;
   return dir / name;
 }
