@@ -33,9 +33,7 @@ using dealii::ParameterHandler;
 constexpr double two_pi = 2.0 * M_PI;
 
 void declare(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/fit-burgers", "Output directory (created; run.json inside).");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/fit-burgers", "Output directory (created; run.json inside).");
   prm.enter_subsection("Sweep");
   declare_text(prm, "file", "",
                "Frequency sweep CSV: columns frequency_Hz and G_storage_Pa + G_loss_Pa and/or "
@@ -55,11 +53,7 @@ void declare(ParameterHandler& prm) {
 
 int run(ParameterHandler& prm, const CommandContext& context) {
   // --- Read and fit everything first: bad input must fail before anything is written.
-  prm.enter_subsection("Output");
-  const std::filesystem::path directory =
-      context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
-  if (directory.empty()) throw dem::InputError("Output/directory is empty");
+  const std::filesystem::path directory = read_output_directory(prm, context);
   prm.enter_subsection("Sweep");
   const std::string file = prm.get("file");
   models::SweepFilter filter;

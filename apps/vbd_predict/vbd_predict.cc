@@ -43,8 +43,8 @@ std::vector<std::string> split_list(const std::string& text) {
 }
 
 void declare(ParameterHandler& prm) {
+  declare_output_directory(prm, "runs/vbd-predict", "Run directory (run.json, inputs.csv, all rows).");
   prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/vbd-predict", "Run directory (run.json, inputs.csv, all rows).");
   declare_text(prm, "predictions", "predictions/vbd_recipes.csv",
                "The prediction file (recipe,vbd_g_cm3,vbd_std_g_cm3,method); refused if it exists.");
   prm.leave_subsection();
@@ -75,8 +75,8 @@ Stat stat(const std::vector<double>& v) {
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
+  const std::filesystem::path out_dir = read_output_directory(prm, context);
   prm.enter_subsection("Output");
-  const std::filesystem::path out_dir = context.output.empty() ? std::filesystem::path(prm.get("directory")) : context.output;
   const std::filesystem::path prediction_file = prm.get("predictions");
   prm.leave_subsection();
   prm.enter_subsection("Input");

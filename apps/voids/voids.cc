@@ -36,9 +36,7 @@ namespace fs = std::filesystem;
 const char* const default_radii = "1.19, 1.00, 0.84, 0.755, 0.595, 0.5, 0.4205, 0.3535, 0.2975, 0.25, 0.21, 0.177, 0.1485, 0.125, 0.105, 0.0885, 0.0745";
 
 void declare(ParameterHandler& prm) {
-  prm.enter_subsection("Output");
-  declare_text(prm, "directory", "runs/voids", "Output directory.");
-  prm.leave_subsection();
+  declare_output_directory(prm, "runs/voids", "Output directory.");
   prm.enter_subsection("Packing");
   declare_text(prm, "file", "runs/skel/state.h5",
                "The packing: an HDF5 state (state.h5 / checkpoint of any scene: all spheres, clump "
@@ -150,9 +148,7 @@ Packing read_packing(const fs::path& path, const std::string& height_column) {
 int run(ParameterHandler& prm, const CommandContext& context) {
   const auto wall_start = std::chrono::steady_clock::now();
   // --- Read and validate everything before anything is written.
-  prm.enter_subsection("Output");
-  const fs::path out_dir = context.output.empty() ? fs::path(prm.get("directory")) : context.output;
-  prm.leave_subsection();
+  const fs::path out_dir = read_output_directory(prm, context);
   prm.enter_subsection("Packing");
   const fs::path file = prm.get("file");
   double bed_height = 1e-3 * prm.get_double("bed_height_mm");
