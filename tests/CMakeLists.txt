@@ -59,6 +59,9 @@ anode_test_executable(apps_tests
   LIBRARIES dem models VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
 add_dependencies(apps_tests anode)
 target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
+# test_study_cli: the HDF5 C API, to make a state.h5 as written before the study stored its cell.
+target_include_directories(apps_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(apps_tests PRIVATE ${HDF5_C_LIBRARIES})
 
 # FE conduction (deal.II; the headers come through fem's PUBLIC include directories) and the
 # resistor-network / constriction side of the coupling.

@@ -22,8 +22,9 @@
 // Re-analysis: with Analysis/reanalyse_state = the state.h5 of an earlier study run (the bed at
 // its last stress level), the DEM is skipped and that state's contact network (and FE) is
 // computed with this input's Conduction parameters; the input must repeat the run's Sample,
-// Shapes, material, Cell, Compression and Time parameters (checked: grain count, density scale,
-// walls). This separates model effects (contact-radius model, bulk path, voxel size) from packing
+// Shapes, material, Cell, Compression and Time parameters (checked: grain masses, density scale,
+// walls, and, from the "study" datasets of state.h5, the cell, the stress scale and the last
+// level, whose hold result the re-analysis reports). This separates model effects (contact-radius model, bulk path, voxel size) from packing
 // noise: every variant sees the same grains.
 #include <deal.II/base/mpi.h>
 
@@ -50,6 +51,7 @@
 #include "dem/core/error.h"
 #include "dem/io/checkpoint.h"
 #include "dem/io/csv_writer.h"
+#include "dem/io/hdf5_file.h"
 #include "dem/io/particle_output.h"
 #include "dem/io/progress.h"
 #include "dem/io/run_directory.h"
@@ -232,7 +234,8 @@ void declare(ParameterHandler& prm) {
   declare_text(prm, "reanalyse_state", "",
                "state.h5 of an earlier study run: skip the DEM and analyse that bed (its last stress level) "
                "with this input's Conduction parameters; Sample, Shapes, materials, Cell, Compression and "
-               "Time must be those of the run. Empty: run the DEM.");
+               "Time must be those of the run (the cell, stress_scale and the last level are checked "
+               "against the state). Empty: run the DEM.");
   prm.leave_subsection();
   declare_contact(prm);
   declare_time(prm, 0, 0);
@@ -461,6 +464,55 @@ LevelAnalysis analyse_level(const dem::Simulation& sim, const AnalysisSettings& 
   return out;
 }
 
+// What the study stores in state.h5 beside the DEM state (datasets of group "study", SI): the
+// cell the bed was made in (the checkpoint has the walls' displacements, not their geometry, so a
+// re-analysis in another cell would put the plunger elsewhere) and the last stress level with
+// its hold result (the plunger force in the checkpoint is that of the last step only).
+struct SavedStudy {
+  double cell_diameter = 0, cell_height = 0;  ///< [m]
+  double stress_scale = 0;
+  double target = 0;       ///< last level [Pa]
+  double mean_stress = 0;  ///< window mean of the plunger stress at that level, physical [Pa]
+  double hold_time = 0;    ///< [s]
+  bool reached = false;
+};
+
+dem::io::CheckpointExtras study_extras(const SavedStudy& s) {
+  return {{"study/cell_diameter", {s.cell_diameter}}, {"study/cell_height", {s.cell_height}},
+          {"study/stress_scale", {s.stress_scale}},   {"study/target_stress", {s.target}},
+          {"study/mean_stress", {s.mean_stress}},     {"study/hold_time", {s.hold_time}},
+          {"study/target_reached", {s.reached ? 1.0 : 0.0}}};
+}
+
+/// The "study" group of a state.h5, or false if the file has none (written before session 6).
+bool read_saved_study(const std::filesystem::path& path, SavedStudy& s) {
+  const dem::io::Hdf5Reader h5(path);
+  if (!h5.has("study/cell_diameter")) return false;
+  auto value = [&](const char* name) {
+    const std::vector<double> v = h5.read_double(name);
+    if (v.size() != 1) throw dem::InputError(dem::cat(path, ": dataset '", name, "' has ", v.size(), " values, not 1"));
+    return v[0];
+  };
+  s.cell_diameter = value("study/cell_diameter");
+  s.cell_height = value("study/cell_height");
+  s.stress_scale = value("study/stress_scale");
+  s.target = value("study/target_stress");
+  s.mean_stress = value("study/mean_stress");
+  s.hold_time = value("study/hold_time");
+  s.reached = value("study/target_reached") != 0;
+  return true;
+}
+
+/// Refuses a re-analysis whose input differs from the saved run in `entry` (a value in the
+/// input's units, `factor` x SI).
+void require_same(const std::filesystem::path& state, const std::string& entry, double saved_si, double input_si,
+                  double factor, const std::string& why) {
+  if (std::abs(input_si - saved_si) <= 1e-9 * std::abs(saved_si)) return;
+  throw dem::InputError(dem::cat("Analysis/reanalyse_state: ", state.string(), " holds a bed made with ", entry, " = ",
+                                 saved_si * factor, "; this input has ", entry, " = ", input_si * factor, " (", why,
+                                 "): give the ", entry, " of the run that wrote it"));
+}
+
 int run(ParameterHandler& prm, const CommandContext& context) {
   const auto wall_start = std::chrono::steady_clock::now();
   const MPI_Comm communicator = MPI_COMM_WORLD;
@@ -547,6 +599,22 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const bool reanalyse = !reanalyse_state.empty();
   if (reanalyse && !std::filesystem::is_regular_file(reanalyse_state))
     throw dem::InputError(dem::cat("Analysis/reanalyse_state: ", reanalyse_state, " is not a file"));
+  SavedStudy saved_study;
+  const bool has_saved_study = reanalyse && read_saved_study(reanalyse_state, saved_study);
+  if (has_saved_study) {
+    const char* moved = "the state stores the plunger's displacement, not the cell";
+    require_same(reanalyse_state, "Cell/height_mm", saved_study.cell_height, height, 1e3, moved);
+    require_same(reanalyse_state, "Cell/diameter_mm", saved_study.cell_diameter, diameter, 1e3, moved);
+    require_same(reanalyse_state, "Compression/stress_scale", saved_study.stress_scale, stress_scale, 1,
+                 "the network takes the DEM forces times it");
+    require_same(reanalyse_state, "the last of Compression/stress_levels_MPa", saved_study.target,
+                 1e6 * levels_mpa.back(), 1e-6, "the level the bed was saved at");
+  } else if (reanalyse && root) {
+    std::cerr << "study: warning: " << reanalyse_state.string()
+              << " does not record the cell it was made in (written before the study stored it): "
+                 "Cell/diameter_mm and Cell/height_mm must be those of that run, or the plunger is "
+                 "analysed where it was not; the stress reported is the plunger's at save time\n";
+  }
   if (!(z1_fraction < z2_fraction))
     throw dem::InputError(dem::cat("Conduction/probe_z1_fraction = ", z1_fraction,
                                    " must be below probe_z2_fraction = ", z2_fraction));
@@ -651,8 +719,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     // The bed of the state, at the run's last level.
     last = analyse_level(sim, analysis, plunger_height(), levels_mpa.back(), communicator);
     LevelResult& r = last.result;
-    r.stress = stress_scale * sim.walls()[plunger].normal_stress();
-    r.reached = std::abs(r.stress / (1e6 * levels_mpa.back()) - 1) <= hold.tolerance;
+    if (has_saved_study) {  // the level's hold result, as the run reported it
+      r.stress = saved_study.mean_stress;
+      r.hold_time = saved_study.hold_time;
+      r.reached = saved_study.reached;
+    } else {  // an older state: the plunger stress of the last step before the save
+      r.stress = stress_scale * sim.walls()[plunger].normal_stress();
+      r.reached = std::abs(r.stress / (1e6 * levels_mpa.back()) - 1) <= hold.tolerance;
+    }
     results.push_back(r);
     targets_mpa.push_back(levels_mpa.back());
   } else {
@@ -844,14 +918,27 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                      r.fe_dofs, r.fe_solid_fraction, r.rho_continuum * 1e6, r.continuum_solid_fraction,
                      r.hold_time, r.reached ? 1.0 : 0.0});
   }
-  summary.write(dir->file("summary.csv"),
-                {"anode study: " + sample.population.recipe + ", resistivity vs stress by network (Holm + bulk) and FE (voxel image)",
-                 "stress_MPa is the measured plunger stress x stress_scale; rho_*_over_rho_coke is linear in the coke resistivity (calibration)"});
+  std::vector<std::string> comments{
+      "anode study: " + sample.population.recipe + ", resistivity vs stress by network (Holm + bulk) and FE (voxel image)",
+      "stress_MPa is the measured plunger stress x stress_scale; rho_*_over_rho_coke is linear in the coke resistivity (calibration)"};
+  if (reanalyse)
+    comments.push_back(has_saved_study
+                           ? "re-analysis of " + reanalyse_state.string() + ": stress_MPa, hold_time_s, target_reached are the saved run's at its last level"
+                           : "re-analysis of " + reanalyse_state.string() + " (no saved level): stress_MPa is the plunger's at save time, not the level's hold mean");
+  summary.write(dir->file("summary.csv"), comments);
   if (!reanalyse) {  // a re-analysis writes the analysis only (the bed is the state's)
     history.write(dir->file("history.csv"), {"phase: 0 feed/settle, 1 vibrate, 2 settle, 3 compression; stress physical (x stress_scale)"});
     dem::io::write_spheres_vtu(sim, dir->file("spheres.vtu"));
     dem::io::write_clumps_vtu(sim, dir->file("clumps.vtu"));
-    dem::io::save_checkpoint(sim, dir->file("state.h5"));
+    SavedStudy saved;
+    saved.cell_diameter = diameter;
+    saved.cell_height = height;
+    saved.stress_scale = stress_scale;
+    saved.target = 1e6 * targets_mpa.back();
+    saved.mean_stress = results.back().stress;
+    saved.hold_time = results.back().hold_time;
+    saved.reached = results.back().reached;
+    dem::io::save_checkpoint(sim, dir->file("state.h5"), study_extras(saved));
   }
   {
     // The network of the last level: grain centres + electrode points, contacts with currents.
@@ -936,7 +1023,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
             << diameter * 1e3 << " mm cell, " << sim.step_count() << " steps\n";
   for (std::size_t k = 0; k < results.size(); ++k) {
     const auto& r = results[k];
-    std::cout << "  " << r.stress * 1e-6 << " MPa: density " << r.bulk_density * 1e-3
+    std::cout << "  " << r.stress * 1e-6 << " MPa"
+              << (!reanalyse         ? ""
+                  : has_saved_study ? dem::cat(" (the saved run's hold at the ", targets_mpa[k], " MPa level)")
+                                    : dem::cat(" (plunger at save time; the ", targets_mpa[k], " MPa level's hold mean is not in this state)"))
+              << ": density " << r.bulk_density * 1e-3
               << " g/cm3, Z = " << r.coordination << ", <a> = " << r.mean_radius * 1e6
               << " um, rho network " << r.rho_network * 1e6 << " uOhm m";
     if (use_fe)

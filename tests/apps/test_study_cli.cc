@@ -3,8 +3,9 @@
 // conduction model gives the run's network resistivity again (the analysis is a function of the
 // state), a bulk path in series (beta > 0) can only raise it, the overlap radius model sees the
 // same contacts (plus those its dashpots pull into tension) with other radii, and a state that is
-// not the input's sample is rejected (exit 2, nothing written).
+// not the input's sample, or was made in another cell, is rejected (exit 2, nothing written).
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../scratch_dir.h"
@@ -75,9 +77,13 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
   ASSERT_EQ(same.code, 0) << same.err;
   const auto again = csv_rows(root / "same" / "summary.csv");
   ASSERT_EQ(again.size(), 1u);
+  // The stress is the run's hold mean at the level (stored in state.h5), not the plunger's last step.
   for (const char* c : {"grain_contacts", "bed_height_mm", "bulk_density_g_cm3", "mean_contact_radius_um",
-                        "rho_network_over_rho_coke", "rho_network_two_probe_uohm_m"})
+                        "rho_network_over_rho_coke", "rho_network_two_probe_uohm_m", "stress_MPa", "hold_time_s"})
     EXPECT_NEAR(again[0].at(c) / ran[0].at(c), 1, 1e-5) << c;  // csv written to 6 digits
+  EXPECT_EQ(again[0].at("target_reached"), ran[0].at("target_reached"));
+  EXPECT_EQ(again[0].at("target_MPa"), 3);
+  EXPECT_NE(same.out.find("the saved run's hold at the 3 MPa level"), std::string::npos) << same.out;
   EXPECT_FALSE(fs::exists(root / "same" / "state.h5"));       // a re-analysis writes the analysis only
   EXPECT_TRUE(fs::exists(root / "same" / "network.vtu"));
   // No bulk path: each contact's resistance loses its series term, so the bed conducts better;
@@ -104,10 +110,41 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
     EXPECT_NE(r.err.find("reanalyse_state"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(root / "bad"));
   }
-  // The same bed in a cell 10 mm taller: the saved plunger displacement now leaves the plunger
-  // 10 mm above the bed, more than a -4+8 grain (sieve opening 4.76 mm) is long, so no path of touching grains
-  // joins the electrodes. The analysis must say so and write nothing.
-  const Result open = anode("study --quiet --out " + (root / "open").string() + small_bed(1) + state +
+  // The state stores the plunger's displacement, not the cell: in another cell the plunger would
+  // be elsewhere (pushed into the bed or lifted off it). Another Cell, stress scale or last level
+  // is refused, naming the entry and both values, before anything is written.
+  const std::pair<std::string, std::vector<std::string>> other_runs[] = {
+      {" --set Cell/height_mm=70", {"Cell/height_mm = 60;", "Cell/height_mm = 70 "}},
+      {" --set Cell/height_mm=60.5", {"Cell/height_mm = 60;", "Cell/height_mm = 60.5 "}},
+      {" --set Cell/diameter_mm=17", {"Cell/diameter_mm = 16;", "Cell/diameter_mm = 17 "}},
+      {" --set Compression/stress_scale=100", {"Compression/stress_scale = 300;", "stress_scale = 100 "}},
+      {" --set Compression/stress_levels_MPa=2", {"stress_levels_MPa = 3;", "stress_levels_MPa = 2 "}}};
+  for (const auto& [set, names] : other_runs) {
+    const Result r = anode("study --quiet --out " + (root / "moved").string() + small_bed(1) + state + set);
+    EXPECT_EQ(r.code, 2) << set << ": " << r.err;
+    for (const auto& name : names) EXPECT_NE(r.err.find(name), std::string::npos) << set << ": " << r.err;
+    EXPECT_FALSE(fs::exists(root / "moved")) << set;
+  }
+  // A state written before the study stored its cell: a warning, and the cell is the input's.
+  // The same cell reproduces the network; a cell 10 mm taller leaves the plunger 10 mm above the
+  // bed, more than a -4+8 grain (sieve opening 4.76 mm) is long, so no path of touching grains
+  // joins the electrodes: the analysis says so and writes nothing.
+  const fs::path old = root / "old_state.h5";
+  fs::copy_file(root / "run" / "state.h5", old);
+  {
+    const hid_t file = H5Fopen(old.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    EXPECT_GE(H5Ldelete(file, "study", H5P_DEFAULT), 0);
+    H5Fclose(file);
+  }
+  const std::string old_state = " --set Analysis/reanalyse_state=" + old.string();
+  const Result legacy = anode("study --quiet --out " + (root / "legacy").string() + small_bed(1) + old_state);
+  ASSERT_EQ(legacy.code, 0) << legacy.err;
+  EXPECT_NE(legacy.err.find("does not record the cell"), std::string::npos) << legacy.err;
+  EXPECT_NE(legacy.out.find("plunger at save time"), std::string::npos) << legacy.out;
+  EXPECT_NEAR(csv_rows(root / "legacy" / "summary.csv")[0].at("rho_network_over_rho_coke") /
+                  ran[0].at("rho_network_over_rho_coke"), 1, 1e-5);
+  const Result open = anode("study --quiet --out " + (root / "open").string() + small_bed(1) + old_state +
                             " --set Cell/height_mm=70");
   EXPECT_EQ(open.code, 2) << open.err;
   EXPECT_NE(open.err.find("no percolating path"), std::string::npos) << open.err;

@@ -25,7 +25,11 @@ std::vector<T> convert(const std::vector<U>& v) {
 constexpr std::int64_t format_version = 1;
 }  // namespace
 
-void save_checkpoint(const Simulation& sim, const std::filesystem::path& path) {
+void save_checkpoint(const Simulation& sim, const std::filesystem::path& path, const CheckpointExtras& extras) {
+  for (const auto& [name, values] : extras)
+    for (const char* own : {"spheres", "clumps", "walls", "neighbors", "contacts"})
+      if (name == own || name.rfind(std::string(own) + "/", 0) == 0)
+        throw InputError(cat("save_checkpoint: extra dataset '", name, "' is in the checkpoint's own group '", own, "'"));
   Hdf5Writer h5(path);
   const ParticleSystem& ps = sim.system();
   const SphereArrays& s = ps.spheres;
@@ -115,6 +119,7 @@ void save_checkpoint(const Simulation& sim, const std::filesystem::path& path) {
   h5.write("contacts/geometric_contact_radius", radius);
   h5.write("contacts/normal_force", fn);
   h5.write("contacts/tangential_force", flatten(tangential), 3);
+  for (const auto& [name, values] : extras) h5.write(name, values);
   h5.commit();
 }
 
