@@ -125,4 +125,29 @@ TEST(UnitLabScenes, CompactionAndPenetrationRefuseUnknownBinderSets) {
   }
 }
 
+// anode penetrate, stress push (Protocol/push = stress) on the tiny sample of dem_tests: a negative
+// stress or an unknown push mode is refused (exit 2, nothing written); 80 kPa with an approach of
+// 0.02 s (the plate 2 mm up, the grains from 6 mm) is not reached: exit 3, the message names it.
+TEST(UnitLabScenes, PenetrationStressPushRefusesBadOrUnreachableTargets) {
+  const fs::path out = scratch() / "penetrate_stress_bad";
+  fs::remove_all(out);
+  const fs::path library = fs::path(ANODE_REFERENCE_DIR).parent_path().parent_path() / "meshes" / "coke" / "-14+30";
+  const std::string tiny =
+      " --quiet --out " + out.string() + " --set Coke/clump_library=" + library.string() +
+      " --set Box/size_x_mm=12 --set Box/size_y_mm=6 --set Box/size_z_mm=10 --set Box/grains=3"
+      " --set Box/grain_layer_centre_mm=7.5 --set Box/grain_layer_thickness_mm=3 --set Coke/diameter_min_mm=1.5"
+      " --set Coke/diameter_max_mm=2 --set 'Pitch layer/thickness_mm=4.8' --set 'Binder/cases=pitch 150'"
+      " --set Protocol/push=stress --set Protocol/max_plate_speed_m_per_s=0.1";
+  for (const std::string bad : {" --set Protocol/stress_kPa=-80", " --set Protocol/push=force"}) {
+    const Result r = anode("penetrate" + tiny + bad);
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_FALSE(r.err.empty());
+    EXPECT_FALSE(fs::exists(out)) << bad;
+  }
+  const Result r = anode("penetrate" + tiny + " --set Protocol/stress_kPa=80 --set Protocol/duration_s=0.02");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("did not reach 80 kPa"), std::string::npos) << r.err;
+  fs::remove_all(out);
+}
+
 }  // namespace
