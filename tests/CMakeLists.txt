@@ -6,16 +6,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# RUNS_ANODE: the tests run the `anode` binary (its path in ANODE_BINARY). Only such an executable
+# names the binary: a $<TARGET_FILE:anode> in the discovery step makes the test target depend on
+# the whole `anode` build.
 function(anode_test_executable name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(T "RUNS_ANODE" "" "SOURCES;LIBRARIES" ${ARGN})
   add_executable(${name} ${T_SOURCES} ${ANODE_SANITIZER_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  set(environment "")
+  if(T_RUNS_ANODE)
+    set(environment ENVIRONMENT "ANODE_BINARY=$<TARGET_FILE:anode>")
+    add_dependencies(${name} anode)
+  endif()
   foreach(tier IN ITEMS Unit Verification Validation)
     string(TOLOWER ${tier} label)
     gtest_discover_tests(${name}
       TEST_FILTER "${tier}*"
       TEST_PREFIX "${name}."
-      PROPERTIES LABELS "${label}" ENVIRONMENT "ANODE_BINARY=$<TARGET_FILE:anode>"
+      PROPERTIES LABELS "${label}" ${environment}
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
@@ -47,7 +55,7 @@ find_package(VTK COMPONENTS IOXML CommonCore CommonDataModel QUIET)
 if(NOT VTK_FOUND)
   message(FATAL_ERROR "the tests read VTK files back with VTK: install 'libvtk9-dev' (run: bash scripts/install-deps.sh)")
 endif()
-anode_test_executable(apps_tests
+anode_test_executable(apps_tests RUNS_ANODE
   SOURCES
     apps/test_command_line.cc
     apps/test_lab_scenes.cc
@@ -57,7 +65,6 @@ anode_test_executable(apps_tests
     apps/test_voids_cli.cc
     apps/test_study_cli.cc
   LIBRARIES dem models VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
-add_dependencies(apps_tests anode)
 target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
 # test_study_cli: the HDF5 C API, to make a state.h5 as written before the study stored its cell.
 target_include_directories(apps_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
