@@ -23,7 +23,9 @@
 # separated, run in this order), SETS (subset of the set names), SEEDS (space separated; the
 # grid is run once per seed, seed after seed), CHECK ("set:mu:vibration_s", one extra run with
 # another vibration time, first seed only; empty = none), FIGURE (PNG path; empty = no
-# figure), NICE (default 10).
+# figure), NICE (default 10), WALL_MU (particle-wall friction: a number, default 0.45 as printed
+# in thesis 5.6.1, or "mu" = the same as the inter-particle mu of the run, the hypothesis that the
+# thesis changed both together), RESTITUTION (empty = the vbd default, 0.5).
 set -euo pipefail
 ANODE=${ANODE:-build/apps/anode}
 ROOT=${ROOT:-/tmp/fricsph/study}
@@ -31,6 +33,8 @@ MODE=${MODE:-full}
 NICE=${NICE:-10}
 SEEDS=${SEEDS:-1}
 FIGURE=${FIGURE:-}
+WALL_MU=${WALL_MU:-0.45}
+RESTITUTION=${RESTITUTION:-}
 if [[ $MODE == small ]]; then  # seconds: 2 g, 6 shapes of 5 spheres, 0.1 s of vibration, 2 runs
   FRACTION=${FRACTION:--4+6}; MASS_G=${MASS_G:-2}; VIBRATION_S=${VIBRATION_S:-0.1}
   SPHERES=${SPHERES:-5}; SHAPES=${SHAPES:-6}; MUS=${MUS:-0.2 0.45}; SETS=${SETS:-psi070}
@@ -73,12 +77,14 @@ vbd_run() {  # set mu vibration_s seed run-directory
   if ! mkdir "$5.lock" 2> /dev/null; then
     echo "friction_sphericity_study.sh: $5 is locked (run by another copy?), skipped" >&2; return 0
   fi
+  local wall=$WALL_MU; [[ $wall == mu ]] && wall=$2
+  local extra=(); [[ -n $RESTITUTION ]] && extra=(--set "Particle material/restitution=$RESTITUTION" --set "Wall material/restitution=$RESTITUTION")
   run vbd --quiet --out "$5" --set "Sample/fraction=$FRACTION" --set "Sample/sample_mass_g=$MASS_G" \
     --set Shapes/library=directory --set "Shapes/directory=$ROOT/shapes/$1/clumps" \
     --set Feed/mode=rain --set "Feed/settle_time_s=$SETTLE_S" \
     --set "Vibration/duration_s=$3" \
-    --set "Particle material/friction=$2" --set "Wall material/friction=0.45" \
-    --set "Random/seed=$4" > "$5.log" || { rmdir "$5.lock"; exit 3; }
+    --set "Particle material/friction=$2" --set "Wall material/friction=$wall" \
+    "${extra[@]}" --set "Random/seed=$4" > "$5.log" || { rmdir "$5.lock"; exit 3; }
   rmdir "$5.lock"
   echo "friction_sphericity_study.sh: $1 mu=$2 vibration $3 s seed $4 done in $(( $(date +%s) - t0 )) s ($(date -u +%H:%M) UTC)" >&2
 }
@@ -101,7 +107,7 @@ done
 # One row per finished run (any seed found under runs/): set, mean sphericities of the set (mesh and clump, from shapes.csv), mu, VBD.
 results="$ROOT/results.csv"
 {
-  echo "# friction x sphericity study: $FRACTION, $MASS_G g, ${VIBRATION_S} s at 60 Hz / 0.2 mm, $SPHERES spheres per clump, $SHAPES shapes per set"
+  echo "# friction x sphericity study: $FRACTION, $MASS_G g, ${VIBRATION_S} s at 60 Hz / 0.2 mm, $SPHERES spheres per clump, $SHAPES shapes per set, wall friction $WALL_MU, restitution ${RESTITUTION:-default}"
   echo "set,psi_mesh_mean,psi_clump_mean,mu,vibration_s,seed,vbd_g_cm3,porosity,bed_height_mm,grains,mean_coordination,wall_time_s,vbd_before_vibration_g_cm3"
   for set in $SETS; do
     read -r pm pc < <(awk -F, '!/^#/ && $1 != "shape" {m += $11; c += $12; n++} END {printf "%.4f %.4f\n", m / n, c / n}' \
