@@ -37,7 +37,16 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "top_diameter_mm", 70, 1, 1e4, "Diameter of the funnel top [mm].");
   declare_real(prm, "half_angle_deg", 30, 5, 80, "Cone half angle from the vertical [deg].");
   declare_real(prm, "orifice_height_mm", 30, 0, 1e4, "Height of the outlet above the floor [mm].");
-  declare_real(prm, "feed_time_s", 0.4, 0, 1e3, "Time over which the layers are released into the funnel [s].");
+  declare_choice(prm, "feed_mode", "rain", "rain|layers",
+                 "rain = each release fills a slot above the funnel top with grains at random "
+                 "positions and orientations (a free-space test per member sphere: elongated coke "
+                 "grains fit); layers = square lattices of sites spaced by the largest bounding "
+                 "sphere, released over feed_time_s (few sites for elongated grains: the feed can stall).");
+  declare_real(prm, "slot_height_mm", 40, 1, 1e4,
+               "Rain mode: height of the release slot, which starts 1 mm above the funnel top [mm].");
+  declare_real(prm, "feed_time_s", 0.4, 0, 1e3,
+               "Layers mode: time over which the layers are released into the funnel [s]. Rain "
+               "mode: the next release waits until the slot is free.");
   declare_real(prm, "run_time_s", 2.0, 0, 1e4,
                "Simulated time after the last layer, for the outflow and the heap to come to rest [s].");
   prm.leave_subsection();
@@ -78,6 +87,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double half = prm.get_double("half_angle_deg") * dem::pi / 180;
   const double z_out = 1e-3 * prm.get_double("orifice_height_mm");
   const double feed_time = prm.get_double("feed_time_s");
+  const bool rain = prm.get("feed_mode") == "rain";
+  const double slot_height = 1e-3 * prm.get_double("slot_height_mm");
   const double run_time = prm.get_double("run_time_s");
   prm.leave_subsection();
   prm.enter_subsection("Fit");
@@ -107,11 +118,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   area.radius = r_top;
   dem::GrainFeeder feeder(sample.library, sample.grains, area, seed);
   const double b = feeder.max_bounding_radius();
-  // The inscribed radius of the cone at the insertion height must hold the layer sites.
+  // Layers: the inscribed radius of the cone at the insertion height must hold the layer sites.
+  // Rain: the slot is a cylinder 1 mm above the funnel top, 1 mm inside its rim, so every grain
+  // falls into the funnel.
+  const double slot_bottom = z_top + 1e-3;
   {
     dem::FeedArea inner;
     const double z_insert = z_top - 2 * b;
-    inner.radius = (z_insert - apex.z()) * std::tan(half) - 0.5 * b;
+    inner.radius = rain ? r_top - 1e-3 : (z_insert - apex.z()) * std::tan(half) - 0.5 * b;
     if (inner.radius <= b)
       throw dem::InputError("Funnel: the funnel top is too narrow for one grain; enlarge top_diameter_mm");
     feeder = dem::GrainFeeder(sample.library, sample.grains, inner, seed);
@@ -121,7 +135,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                                    " mm is not wider than the largest grain (", 2e3 * b, " mm)"));
   dem::ParticleSystem system(sample.materials, density_scale);
   const double z_insert = z_top - 2 * b;
-  feeder.insert_layer(system, z_insert - b);
+  auto release = [&]() {
+    return rain ? feeder.insert_rain(system, slot_bottom, slot_bottom + slot_height)
+                : feeder.insert_layer(system, z_insert - b);
+  };
+  if (release() == 0)
+    throw dem::InputError(dem::cat("Funnel: not one grain fits the release slot (slot_height_mm = ",
+                                   1e3 * slot_height, ", top_diameter_mm = ", 2e3 * r_top,
+                                   "); raise Funnel/slot_height_mm"));
   // Time step and skin from all grains.
   {
     dem::ParticleSystem all(sample.materials, density_scale);
@@ -136,7 +157,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::Simulation sim(system, std::move(walls), settings);
   sim.setup();
   const double dt = sim.settings().time_step;
-  const std::size_t n_layers = feeder.layers_needed();
+  const std::size_t n_layers = rain ? 1 : feeder.layers_needed();
   const double interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
 
   dem::io::RunDirectory dir(out.directory, "repose");
@@ -154,8 +175,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
     if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt &&
-        dem::highest_sphere_top(system) < z_insert - 2 * b) {
-      feeder.insert_layer(system, z_insert - b);
+        dem::highest_sphere_top(system) < (rain ? slot_bottom : z_insert - 2 * b)) {
+      release();
       next_layer += interval;
     }
     sim.step();

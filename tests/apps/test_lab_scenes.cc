@@ -94,6 +94,41 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
   fs::remove_all(out);
 }
 
+// anode repose with the rain feed: the whole sample goes into the funnel in one free-space
+// release (the layer lattice of session 2 admitted 41 of 274 coke grains), and every grain
+// passes through the outlet: at the end all spheres lie between the floor and the outlet
+// height and none is left in the funnel.
+TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
+  const fs::path out = scratch() / "repose_small";
+  fs::remove_all(out);
+  const Result r = anode("repose --quiet --out " + out.string() + reference_option() +
+                         " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.5"
+                         " --set Shapes/spheres_per_clump=4");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto summary = csv_row(out / "summary.csv");
+  std::ifstream run(out / "run.json");
+  std::stringstream s;
+  s << run.rdbuf();
+  const std::string json = s.str();
+  const auto at = json.find("\"grains\": ");
+  ASSERT_NE(at, std::string::npos);
+  const int population = std::atoi(json.c_str() + at + 10);
+  EXPECT_GE(population, 3);
+  EXPECT_EQ(int(summary["grains"]), population);  // every grain of the sample was fed
+  EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName((out / "spheres.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_GT(grid->GetNumberOfPoints(), 0);
+  for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k) {
+    const double z = grid->GetPoint(k)[2];
+    EXPECT_GT(z, 0.0) << "sphere " << k << " below the floor";
+    EXPECT_LT(z, 0.030) << "sphere " << k << " above the 30 mm outlet";
+  }
+  fs::remove_all(out);
+}
+
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
@@ -123,6 +158,17 @@ TEST(UnitLabScenes, CompactionAndPenetrationRefuseUnknownBinderSets) {
     EXPECT_NE(r.err.find("Binder"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out)) << bad;
   }
+}
+
+// anode dsr: a negative (tensile) normal preload is refused before anything is written (exit 2,
+// the message names the entry).
+TEST(UnitLabScenes, DsrRefusesNegativeNormalPreload) {
+  const fs::path out = scratch() / "dsr_bad_preload";
+  fs::remove_all(out);
+  const Result r = anode("dsr --quiet --out " + out.string() + " --set Test/normal_preload_Pa=-5");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("normal_preload_Pa"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // anode penetrate, stress push (Protocol/push = stress) on the tiny sample of dem_tests: a negative
