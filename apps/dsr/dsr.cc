@@ -61,6 +61,14 @@ void declare(ParameterHandler& prm) {
   prm.enter_subsection("Test");
   declare_text(prm, "frequencies_Hz", "60, 6, 0.6", "Sweep frequencies [Hz] (comma separated; the first calibrates alpha).");
   declare_real(prm, "amplification", 1, 1, 1e6, "Frequency amplification xi (dashpots / xi, run at xi f).");
+  declare_real(prm, "max_simulated_frequency_Hz", 0, 0, 1e6,
+               "0: every frequency at `amplification`. > 0: the xi rule xi(f) = max(amplification, "
+               "this / f), i.e. the largest xi that keeps the simulated frequency xi f at or below this "
+               "(inertia error ~ rho (xi f)^2 h^2 / |G*(f)|; docs/rheology.md section 5).");
+  declare_real(prm, "normal_preload_Pa", 0, 0, 1e9,
+               "Normal stress the upper plate holds on the disc (servo, pressed on before the oscillation "
+               "and held through it) [Pa]; 0 = no preload (plates fixed).");
+  declare_int(prm, "preload_cycles", 1, 0, 100, "Simulated periods of pressing before the oscillation (preload > 0).");
   declare_real(prm, "strain_amplitude", 0.01, 1e-6, 1, "Shear strain amplitude at the rim [-].");
   declare_int(prm, "settle_cycles", 1, 0, 100, "Cycles before the fit window.");
   declare_int(prm, "fit_cycles", 1, 1, 100, "Whole cycles in the fit window.");
@@ -132,6 +140,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.enter_subsection("Test");
   frequencies = parse_list(prm.get("frequencies_Hz"), "Test/frequencies_Hz", false);
   test.amplification = prm.get_double("amplification");
+  const double amplification = test.amplification;
+  const double max_simulated_frequency = prm.get_double("max_simulated_frequency_Hz");
+  test.normal_preload = prm.get_double("normal_preload_Pa");
+  test.preload_cycles = int(prm.get_integer("preload_cycles"));
   test.strain_amplitude = prm.get_double("strain_amplitude");
   test.settle_cycles = int(prm.get_integer("settle_cycles"));
   test.fit_cycles = int(prm.get_integer("fit_cycles"));
@@ -190,6 +202,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     progress.update(base + 1);
     for (std::size_t k = 0; k < frequencies.size(); ++k) {
       test.frequency = frequencies[k];
+      if (max_simulated_frequency > 0)
+        test.amplification = std::max(amplification, max_simulated_frequency / frequencies[k]);
       run.results.push_back(
           dem::run_dsr(disc, sample, test, [&](double done) { progress.update(base + 1 + double(k) + done); }));
     }
@@ -213,7 +227,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                            "time_step_s", "steps", "G_star_Pa", "phase_angle_deg", "G_storage_Pa", "G_loss_Pa",
                            "G_star_analytic_Pa", "phase_angle_analytic_deg", "G_star_error_after_calibration",
                            "phase_angle_error", "G_star_ratio", "G_storage_ratio", "G_loss_ratio",
-                           "hashin_shtrikman_ratio", "krieger_dougherty_ratio"});
+                           "hashin_shtrikman_ratio", "krieger_dougherty_ratio", "amplification",
+                           "normal_stress_mean_Pa", "normal_stress_rms_Pa", "test_gap_m"});
   dem::io::CsvTable pastes({"coke_wt_percent", "clumps", "lattice_sites", "deleted", "shrunk", "coke_mass_kg",
                             "pitch_mass_kg", "mass_fraction", "coke_volume_fraction", "cavity_fraction",
                             "consolidation_strain", "gap_generated_m", "gap_consolidated_m", "consolidation_steps",
@@ -225,7 +240,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const double phi = run.paste.coke_volume_fraction;
     if (run.wt_percent == 0)
       std::cout << "anode dsr: " << first.n_spheres << " spheres, disc radius " << 1e3 * first.radius << " mm, gap "
-                << 1e3 * first.gap << " mm, xi = " << test.amplification << ", alpha = " << alpha
+                << 1e3 * first.gap << " mm, xi = "
+                << (max_simulated_frequency > 0 ? dem::cat("max(", amplification, ", ", max_simulated_frequency, " Hz / f)")
+                                                : dem::cat(amplification))
+                << ", alpha = " << alpha
                 << " (calibrated at " << frequencies.front() << " Hz)\n";
     else
       std::cout << "anode dsr: paste " << run.wt_percent << " wt % coke (generated " << 100 * run.paste.mass_fraction
@@ -255,11 +273,17 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                      a.complex_modulus, a.phase_angle * 180 / M_PI, g_error, d_error,
                      has_pitch ? r.complex_modulus / r0.complex_modulus : nan,
                      has_pitch ? r.storage_modulus / r0.storage_modulus : nan,
-                     has_pitch ? r.loss_modulus / r0.loss_modulus : nan, hs, kd});
-      std::cout << "  f = " << r.frequency << " Hz: |G*| = " << r.complex_modulus << " Pa (alpha x analytic "
+                     has_pitch ? r.loss_modulus / r0.loss_modulus : nan, hs, kd,
+                     r.simulated_frequency / r.frequency, r.normal_stress_mean, r.normal_stress_rms, r.test_gap});
+      std::cout << "  f = " << r.frequency << " Hz";
+      if (r.simulated_frequency != r.frequency) std::cout << " (xi = " << r.simulated_frequency / r.frequency << ")";
+      std::cout << ": |G*| = " << r.complex_modulus << " Pa (alpha x analytic "
                 << alpha * a.complex_modulus << ", error " << 100 * g_error << " %), delta = "
                 << r.phase_angle * 180 / M_PI << " deg (analytic " << a.phase_angle * 180 / M_PI << ", error "
                 << 100 * d_error << " %)";
+      if (test.normal_preload > 0)
+        std::cout << ", normal stress " << r.normal_stress_mean << " +- " << r.normal_stress_rms << " Pa (target "
+                  << test.normal_preload << "), gap " << 1e3 * r.test_gap << " mm";
       if (run.wt_percent > 0 && has_pitch)
         std::cout << ", G'/G'0 = " << r.storage_modulus / r0.storage_modulus << " (Hashin-Shtrikman " << hs
                   << ", Krieger-Dougherty " << kd << ")";

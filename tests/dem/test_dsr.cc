@@ -64,12 +64,52 @@ TEST(VerificationDsr, PitchDiscFollowsTheBurgersModelAcrossTheSweep) {
   }
 }
 
+// A small normal preload (5 Pa, 0.4 % of Km; the upper plate a PI servo on it, pressing one
+// period before the oscillation and holding it through the test): the mean normal stress over
+// the fit window is the target, and |G*| and delta stay within 5 % of the analytic model with
+// alpha calibrated without preload (the Burger's contacts are linear, so the normal load adds
+// no shear stiffness; only the gap shrinks by the creep, which eq 7.9 takes as the mean gap).
+TEST(VerificationDsr, SmallNormalPreloadIsHeldAndLeavesGStarAndDelta) {
+  DsrSample sample;
+  sample.diameter = 2e-3;
+  sample.height = 0.5e-3;
+  sample.pitch.normal = {1231, 721, 24.8, 11.85};  // pitch 150 C, table 8.4
+  sample.pitch.tangential = sample.pitch.normal;
+  const models::BurgersParameters pitch{1231, 721, 24.8, 11.85};
+  DsrTest test;
+  test.frequency = 20;
+  test.time_step_fraction = 0.2;
+  const DsrResult free = run_dsr(sample, test);
+  EXPECT_NEAR(free.normal_stress_mean, 0, 0.05);  // cohesive lattice at rest: no normal load
+  EXPECT_EQ(free.test_gap, free.gap);
+  const real alpha = free.complex_modulus / models::dynamic_response(pitch, 2 * pi * 20).complex_modulus;
+  test.normal_preload = 5;
+  test.preload_cycles = 2;
+  for (const auto& [f, xi] : {std::pair<real, real>{20, 1}, {2, 10}}) {
+    test.frequency = f;
+    test.amplification = xi;
+    const DsrResult r = run_dsr(sample, test);
+    const auto a = models::dynamic_response(pitch, 2 * pi * f);
+    std::printf("DSR preload 5 Pa, f = %g Hz, xi = %g: normal stress %.4g +- %.3g Pa, gap %.5g -> %.5g mm, "
+                "|G*| = %.5g Pa (alpha x analytic %.5g), delta = %.3f deg (analytic %.3f)\n",
+                f, xi, r.normal_stress_mean, r.normal_stress_rms, 1e3 * r.gap, 1e3 * r.test_gap, r.complex_modulus,
+                alpha * a.complex_modulus, r.phase_angle * 180 / pi, a.phase_angle * 180 / pi);
+    EXPECT_NEAR(r.normal_stress_mean / 5, 1, 0.05) << f << " Hz";
+    EXPECT_LT(r.test_gap, r.gap);  // pressed
+    EXPECT_NEAR(r.complex_modulus / (alpha * a.complex_modulus), 1, 0.05) << f << " Hz";
+    EXPECT_NEAR(r.phase_angle / a.phase_angle, 1, 0.05) << f << " Hz";
+  }
+}
+
 TEST(UnitDsr, BadParametersAreRefused) {
   DsrSample sample;
   sample.pitch.normal = {1231, 721, 24.8, 11.85};
   sample.pitch.tangential = sample.pitch.normal;
   DsrTest test;
   test.amplification = 0.5;
+  EXPECT_THROW(run_dsr(sample, test), InputError);
+  test.amplification = 1;
+  test.normal_preload = -1;  // a tensile "preload"
   EXPECT_THROW(run_dsr(sample, test), InputError);
   sample.height = 0.1e-3;
   EXPECT_THROW(run_dsr(sample, DsrTest{}), InputError);

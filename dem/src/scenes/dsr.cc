@@ -9,6 +9,7 @@
 #include "dem/core/error.h"
 #include "dem/integrate/simulation.h"
 #include "dem/particles/particle_system.h"
+#include "dem/walls/servo.h"
 #include "dem/walls/wall.h"
 
 namespace dem {
@@ -198,6 +199,9 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
     throw InputError(cat("DSR test: frequency ", test.frequency, " Hz, amplification ", test.amplification,
                          ", strain ", test.strain_amplitude, ", cycles ", test.settle_cycles, "+", test.fit_cycles,
                          ": need f > 0, xi >= 1, strain > 0, fit_cycles >= 1"));
+  if (!(test.normal_preload >= 0) || !std::isfinite(test.normal_preload) || test.preload_cycles < 0)
+    throw InputError(cat("DSR test: normal preload ", test.normal_preload, " Pa over ", test.preload_cycles,
+                         " cycles: need a compressive preload >= 0 Pa (0 = none) and preload_cycles >= 0"));
   if (disc.sphere_centres.empty() || !(disc.gap > 0) || !(disc.radius > 0))
     throw InputError("DSR disc: no pitch elements, or no gap");
 
@@ -227,8 +231,36 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   const std::size_t steps_per_cycle = std::size_t(
       std::ceil(period / std::min(test.time_step_fraction * critical, period / 200)));
   settings.time_step = period / real(steps_per_cycle);
+  const bool preload = test.normal_preload > 0;
+  if (preload) {  // the upper plate: a PI servo on the preload (axis into the disc)
+    WallMotion servo;
+    servo.kind = WallMotion::Kind::servo;
+    servo.axis = -Vec3::UnitZ();
+    servo.area = pi * disc_radius * disc_radius;
+    servo.target_stress = test.normal_preload;
+    const real k_contact = 4 * sample.element_radius * sample.pitch.normal.maxwell_stiffness;
+    servo.servo_gain = bed_servo_gain(servo.area, k_contact, 2 * disc_radius, disc.lattice_spacing, gap, 0.02 * period);
+    // Proportional only: the integral action is added below on the commanded stress (no reset, so
+    // the stress ripple at 2 xi f does not clear it while the pitch creeps under the load).
+    servo.servo_integral_time = 0;
+    servo.max_speed = 0.1 * gap / period;
+    walls[1].motion() = servo;
+  }
   Simulation run(system, std::move(walls), settings);
   run.setup();  // at rest: the contacts start force-free
+  // Pressing (a whole number of periods, so the oscillation below starts at phase 0).
+  const std::size_t preload_steps = preload ? steps_per_cycle * std::size_t(test.preload_cycles) : 0;
+  real servo_integral = 0;  // [Pa]: PI servo v = g (e + integral), d integral / dt = e / tau_i
+  const auto press = [&] {
+    if (!preload) return;
+    WallMotion& m = run.walls()[1].motion();
+    servo_integral += (test.normal_preload - run.walls()[1].normal_stress()) * run.settings().time_step / (0.25 * period);
+    m.target_stress = test.normal_preload + servo_integral;
+  };
+  for (std::size_t k = 0; k < preload_steps; ++k) {
+    press();
+    run.step();
+  }
   WallMotion& motion = run.walls()[1].motion();
   motion.rotation_axis = Vec3::UnitZ();
   motion.rotation_centre = Vec3(0, 0, gap);
@@ -239,13 +271,19 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   const std::size_t fit_start = steps_per_cycle * std::size_t(test.settle_cycles);
   std::vector<real> times, torques, angles;
   real angle = 0;  // the rotation the contacts see: sum of omega(t) dt
+  real stress_sum = 0, stress_square_sum = 0, gap_sum = 0;
   for (std::size_t k = 0; k < total; ++k) {
+    press();
     run.step();
     angle += run.walls()[1].angular_velocity().z() * run.settings().time_step;
     if (k >= fit_start) {
       times.push_back(run.time());
       torques.push_back(-run.walls()[1].torque.z());  // torque applied to the sample
       angles.push_back(angle);
+      const real stress = run.walls()[1].force.z() / (pi * disc_radius * disc_radius);  // compressive > 0
+      stress_sum += stress;
+      stress_square_sum += stress * stress;
+      gap_sum += gap + run.walls()[1].displacement().z();
     }
     if (progress && k % 1000 == 0) progress(double(k) / double(total));
   }
@@ -254,12 +292,17 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   out.frequency = test.frequency;
   out.simulated_frequency = test.frequency * test.amplification;
   out.time_step = run.settings().time_step;
-  out.steps = total;
+  out.steps = total + preload_steps;
   out.n_spheres = system.n_spheres();
   out.n_clumps = system.n_clumps();
   out.coke_pitch_scale = coke_pitch_scale;
   out.radius = disc_radius;
   out.gap = gap;
+  const real n_fit = real(times.size());
+  out.normal_stress_mean = stress_sum / n_fit;
+  out.normal_stress_rms =
+      std::sqrt(std::max(real(0), stress_square_sum / n_fit - out.normal_stress_mean * out.normal_stress_mean));
+  out.test_gap = preload ? gap_sum / n_fit : gap;  // the plates are fixed without a preload
   real residual = 0;
   const auto [torque_amplitude, torque_phase] = fit_sinusoid(times, torques, omega_sim, &residual);
   const auto [angle_amplitude, angle_phase] = fit_sinusoid(times, angles, omega_sim);
@@ -267,7 +310,7 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   out.angle_amplitude = angle_amplitude;
   out.torque_fit_residual = residual / torque_amplitude;
   out.stress_amplitude = 2 * torque_amplitude / (pi * std::pow(disc_radius, 3));  // eq 7.8
-  out.strain_amplitude = angle_amplitude * disc_radius / gap;                      // eq 7.9
+  out.strain_amplitude = angle_amplitude * disc_radius / out.test_gap;             // eq 7.9
   out.complex_modulus = out.stress_amplitude / out.strain_amplitude;               // eq 7.10
   real delta = torque_phase - angle_phase;
   while (delta > pi) delta -= 2 * pi;

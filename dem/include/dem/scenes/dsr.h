@@ -74,6 +74,13 @@ struct DsrTest {
   int settle_cycles = 1;          ///< cycles run before the fit window
   int fit_cycles = 1;             ///< whole cycles fitted
   real time_step_fraction = 0.1;  ///< dt = this x the critical step (and at most 1/200 cycle)
+  /// Normal preload [Pa] (compressive, >= 0): 0 = both plates fixed (no preload). > 0: the upper
+  /// plate is a PI servo on this normal stress (dem/walls/servo.h gain for a response time of
+  /// 0.02 simulated period, integral time a quarter period): it presses the disc for
+  /// `preload_cycles` simulated periods before the oscillation and keeps the stress through the
+  /// test (normal-force control), so the gap follows the pitch's creep under the load.
+  real normal_preload = 0;
+  int preload_cycles = 1;         ///< simulated periods of pressing before the oscillation
 };
 
 struct DsrResult {
@@ -94,6 +101,9 @@ struct DsrResult {
   real loss_modulus = 0;         ///< G'' [Pa]
   real torque_fit_residual = 0;  ///< rms residual of the torque fit / T [-]
   real coke_pitch_scale = 1;     ///< factor on the pitch values of the coke-pitch pair [-]
+  real normal_stress_mean = 0;   ///< upper-plate normal stress over the fit window, mean [Pa]
+  real normal_stress_rms = 0;    ///< and its rms deviation from the mean [Pa]
+  real test_gap = 0;             ///< mean plate gap over the fit window [m] (h of eq 7.9)
 };
 
 /// Builds the disc and runs one oscillation test. Throws InputError on bad parameters.
