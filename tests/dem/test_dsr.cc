@@ -31,13 +31,19 @@ TEST(UnitDsr, SinusoidFitRecoversAmplitudeAndPhaseDespiteDrift) {
   EXPECT_LT(residual, 1e-10);
 }
 
-TEST(VerificationDsr, PitchDiscFollowsTheBurgersModelAcrossTheSweep) {
+// The verification disc: 2 mm x 0.5 mm of pitch with the same Burger's set normal and tangential.
+DsrSample pitch_disc(const models::BurgersParameters& p) {
   DsrSample sample;
   sample.diameter = 2e-3;
   sample.height = 0.5e-3;
-  sample.pitch.normal = {1231, 721, 24.8, 11.85};  // pitch 150 C, table 8.4
+  sample.pitch.normal = {p.maxwell_stiffness, p.maxwell_viscosity, p.kelvin_stiffness, p.kelvin_viscosity};
   sample.pitch.tangential = sample.pitch.normal;
-  const models::BurgersParameters pitch{1231, 721, 24.8, 11.85};
+  return sample;
+}
+
+TEST(VerificationDsr, PitchDiscFollowsTheBurgersModelAcrossTheSweep) {
+  const models::BurgersParameters pitch{1231, 721, 24.8, 11.85};  // pitch 150 C, table 8.4
+  const DsrSample sample = pitch_disc(pitch);
   auto run = [&](real f, real xi) {
     DsrTest test;
     test.frequency = f;
@@ -70,12 +76,8 @@ TEST(VerificationDsr, PitchDiscFollowsTheBurgersModelAcrossTheSweep) {
 // alpha calibrated without preload (the Burger's contacts are linear, so the normal load adds
 // no shear stiffness; only the gap shrinks by the creep, which eq 7.9 takes as the mean gap).
 TEST(VerificationDsr, SmallNormalPreloadIsHeldAndLeavesGStarAndDelta) {
-  DsrSample sample;
-  sample.diameter = 2e-3;
-  sample.height = 0.5e-3;
-  sample.pitch.normal = {1231, 721, 24.8, 11.85};  // pitch 150 C, table 8.4
-  sample.pitch.tangential = sample.pitch.normal;
-  const models::BurgersParameters pitch{1231, 721, 24.8, 11.85};
+  const models::BurgersParameters pitch{1231, 721, 24.8, 11.85};  // pitch 150 C, table 8.4
+  const DsrSample sample = pitch_disc(pitch);
   DsrTest test;
   test.frequency = 20;
   test.time_step_fraction = 0.2;

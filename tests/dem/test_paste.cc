@@ -347,9 +347,8 @@ TEST(UnitPenetration, CountsOnAKnownConfiguration) {
   EXPECT_EQ(spheres, 5u);
 }
 
-// A small penetration test (12 x 6 mm, 3 grains, pitch 150 C): the grains do not move, the
-// plate moves up and pitch enters the layer.
-TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
+// The tiny penetration sample: a 12 x 6 x 14 mm box, 3 grains in a 3 mm layer, 4.8 mm of pitch.
+PenetrationSetup tiny_penetration() {
   PenetrationSetup s;
   s.box_x = 12e-3;
   s.box_y = 6e-3;
@@ -358,6 +357,13 @@ TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
   s.grain_layer_centre = 7.5e-3;
   s.grain_layer_thickness = 3e-3;
   s.pitch_layer_thickness = 4.8e-3;
+  return s;
+}
+
+// A small penetration test (pitch 150 C): the grains do not move, the plate moves up and pitch
+// enters the layer.
+TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
+  PenetrationSetup s = tiny_penetration();
   s.duration = 0.1;
   CokePhase coke = small_coke(0);
   coke.diameter_min = 1.5e-3;
@@ -372,18 +378,6 @@ TEST(VerificationPenetration, FixedGrainsStayFixedWhilePitchIsPushedIn) {
   std::printf("tiny penetration: %zu elements, penetrated %zu, contacts %zu, plate %.3g mm, grains moved %.3g m, %llu steps\n",
               r.elements, r.penetrated, r.pitch_coke_contacts, r.plate_height * 1e3, r.max_grain_displacement,
               (unsigned long long)r.steps);
-}
-
-PenetrationSetup tiny_penetration() {
-  PenetrationSetup s;
-  s.box_x = 12e-3;
-  s.box_y = 6e-3;
-  s.box_z = 14e-3;
-  s.grains = 3;
-  s.grain_layer_centre = 7.5e-3;
-  s.grain_layer_thickness = 3e-3;
-  s.pitch_layer_thickness = 4.8e-3;
-  return s;
 }
 
 // The stress push on the tiny sample with the lid at 10 mm: the plate runs at its cap (0.1 m/s)
