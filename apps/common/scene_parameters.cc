@@ -86,6 +86,11 @@ void declare_time(ParameterHandler& prm, double time_step, double duration) {
                "critical step at the price of inertia; recorded in run.json). 1 = real masses.");
   declare_real(prm, "neighbor_skin_mm", 0, 0, 1e3,
                "Verlet skin [mm]; 0 = half the smallest sphere radius.");
+  declare_real(prm, "local_damping", 0, 0, 0.99,
+               "Cundall's non-viscous damping alpha (PFC's 'local damping', default 0.7 there): "
+               "each component of a body's unbalanced force and torque loses alpha |F| against "
+               "its velocity, which also slows a free fall to (1 - alpha) g. 0 = off: the "
+               "contacts' restitution is the only dissipation.");
   prm.leave_subsection();
 }
 
@@ -97,6 +102,7 @@ dem::SimulationSettings read_time(ParameterHandler& prm, double* duration) {
   s.time_step_safety = prm.get_double("time_step_safety");
   s.gravity = dem::Vec3(0, 0, -prm.get_double("gravity_m_s2"));
   s.skin = 1e-3 * prm.get_double("neighbor_skin_mm");
+  s.local_damping = prm.get_double("local_damping");
   prm.leave_subsection();
   return s;
 }

@@ -177,6 +177,44 @@ TEST(VerificationLinearContact, RestitutionAndDurationTwoSpheres) {
   }
 }
 
+// Cundall's local damping on an undamped linear contact: the approach runs on k (1 + alpha),
+// the rebound on k (1 - alpha), so e = sqrt((1 - alpha) / (1 + alpha)) and the contact lasts
+// pi/2 sqrt(m*/k) (1/sqrt(1 + alpha) + 1/sqrt(1 - alpha)). alpha >= 1 is refused.
+TEST(VerificationLocalDamping, LinearCollisionRestitutionAndDuration) {
+  for (const real alpha : {0.2, 0.5, 0.7}) {
+    test::Scene scene;
+    Material m;
+    m.name = "ball";
+    m.density = 1500;
+    m.normal_stiffness = 2e4;  // contact k = 1e4 N/m
+    m.tangential_stiffness = 2e4;
+    m.restitution = 1.0;  // no dashpot: local damping is the only dissipation
+    scene.materials.add(m);
+    scene.finalize();
+    const real R = 1e-3, v = 0.5;
+    scene.system->add_sphere(Vec3(-R - 1e-7, 0, 0), R, 0, Vec3(v, 0, 0));
+    scene.system->add_sphere(Vec3(R + 1e-7, 0, 0), R, 0, Vec3(-v, 0, 0));
+    const real m_star = 0.5 * 1500 * sphere_volume(R), k = 1e4;
+    const real tc = 0.5 * pi * std::sqrt(m_star / k) * (1 / std::sqrt(1 + alpha) + 1 / std::sqrt(1 - alpha));
+    SimulationSettings s;
+    s.gravity = Vec3::Zero();
+    s.time_step = tc / 4000;
+    s.local_damping = alpha;
+    Simulation sim(*scene.system, {}, s);
+    const ImpactResult r = run_impact(sim, 10 * tc);
+    EXPECT_NEAR(-r.velocity_after.x() / v, std::sqrt((1 - alpha) / (1 + alpha)), 2e-3) << alpha;
+    EXPECT_NEAR(r.contact_time / tc, 1, 0.005) << alpha;
+  }
+  test::Scene scene;
+  scene.materials.add(Material{});
+  scene.finalize();
+  scene.system->add_sphere(Vec3::Zero(), 1e-3, 0);
+  SimulationSettings s;
+  s.local_damping = 1.0;
+  Simulation sim(*scene.system, {}, s);
+  EXPECT_THROW(sim.setup(), InputError);
+}
+
 // Test 4: oblique impact of an Al oxide sphere, gross-sliding branch (theta >= 35 deg).
 TEST(VerificationChungOoi, Test4ObliqueImpactSliding) {
   const real mu = 0.092, e = 0.98, v = 3.9, R = 2.5e-3;

@@ -148,6 +148,40 @@ TEST(VerificationConservation, MomentumWithoutWalls) {
   EXPECT_LT((scene.system->angular_momentum() - l0).norm(), 1e-12 * std::max(l0.norm(), p_scale * 0.01));
 }
 
+// Cundall's local damping in free flight: the unbalanced force is gravity alone, so a body
+// thrown up decelerates at (1 + alpha) g and falls back at (1 - alpha) g (PFC's damped free
+// fall); a torque-free clump keeps its angular momentum.
+TEST(VerificationLocalDamping, ThrownBodiesRiseAtOnePlusAlphaGAndFallAtOneMinusAlphaG) {
+  const real alpha = 0.4, g = 9.81, v0 = 1.0;
+  test::Scene scene;
+  scene.materials.add(linear_material(0.5, 0.3));
+  scene.finalize();
+  scene.system->add_sphere(Vec3::Zero(), 1e-3, 0, Vec3(0, 0, v0));
+  const ClumpTemplate dumbbell =
+      ClumpTemplate::from_spheres({{Vec3(-1e-3, 0, 0), 1e-3}, {Vec3(1e-3, 0, 0), 1e-3}}, 200);
+  scene.system->add_clump(dumbbell, 0, Vec3(0.01, 0, 0), Quat::Identity(), 0, Vec3(0, 0, v0),
+                          Vec3(0, 30, 5));
+  const Vec3 l0 = scene.system->clumps.angular_momentum[0];
+  SimulationSettings s;
+  s.time_step = 2e-6;  // no contact happens, but the scene check uses the stiffest contact
+  s.local_damping = alpha;
+  Simulation sim(*scene.system, {}, s);
+  const real t_apex = v0 / ((1 + alpha) * g), h_apex = v0 * v0 / (2 * (1 + alpha) * g);
+  real h_max_sphere = 0, h_max_clump = 0;
+  const real t_end = t_apex + 0.05;
+  while (sim.time() < t_end - 0.5 * s.time_step) {
+    sim.step();
+    h_max_sphere = std::max(h_max_sphere, scene.system->spheres.position[0].z());
+    h_max_clump = std::max(h_max_clump, scene.system->clumps.position[0].z());
+  }
+  EXPECT_NEAR(h_max_sphere / h_apex, 1, 1e-3);
+  EXPECT_NEAR(h_max_clump / h_apex, 1, 1e-3);
+  const real v_fall = -(1 - alpha) * g * (sim.time() - t_apex);
+  EXPECT_NEAR(scene.system->spheres.velocity[0].z() / v_fall, 1, 5e-3);
+  EXPECT_NEAR(scene.system->clumps.velocity[0].z() / v_fall, 1, 5e-3);
+  EXPECT_LT((scene.system->clumps.angular_momentum[0] - l0).norm(), 1e-12 * l0.norm());
+}
+
 // A clump of three spheres in a row, lying on a floor under gravity tilted by theta.
 real incline_acceleration(real theta_deg, real mu, real* displacement) {
   test::Scene scene;

@@ -145,6 +145,19 @@ void check_planes(const std::vector<Wall>& walls) {
                              "' coincide; remove one of them"));
     }
 }
+
+// Cundall's non-viscous damping of one body's unbalanced force (or torque) f against its
+// velocity (or angular velocity) v, component by component: f_d -= alpha |f_d| sign(v_d).
+// Zero at rest, so it leaves static equilibria alone; during a collision it stiffens the
+// approach and softens the rebound, e = sqrt((1 - alpha) / (1 + alpha)) for a linear spring.
+inline void damp_locally(Vec3& f, const Vec3& v, real alpha) {
+  for (int d = 0; d < 3; ++d) {
+    if (v[d] > 0)
+      f[d] -= alpha * std::abs(f[d]);
+    else if (v[d] < 0)
+      f[d] += alpha * std::abs(f[d]);
+  }
+}
 }  // namespace
 
 Simulation::Simulation(ParticleSystem& system, std::vector<Wall> walls,
@@ -223,6 +236,8 @@ void Simulation::validate_scene() {
   const real dt = settings_.time_step;
   if (!(dt > 0) || !std::isfinite(dt))
     throw InputError(cat("time_step = ", dt, " s must be > 0"));
+  if (!(settings_.local_damping >= 0 && settings_.local_damping < 1))
+    throw InputError(cat("local_damping = ", settings_.local_damping, " must be in [0, 1)"));
   for (const auto& w : walls_) {
     validate_wall(w);
     if (w.material() >= system_.materials().size())
@@ -326,6 +341,10 @@ void Simulation::compute_forces(real half_dt) {
     for (index_t m = c.first_member[k]; m < c.first_member[k] + c.n_members[k]; ++m) {
       f += s.force[m];
       t += (s.position[m] - c.position[k]).cross(s.force[m]) + s.torque[m];
+    }
+    if (settings_.local_damping > 0) {
+      damp_locally(f, c.velocity[k], settings_.local_damping);
+      damp_locally(t, system_.clump_angular_velocity(std::size_t(k)), settings_.local_damping);
     }
     c.force[k] = f;
     c.torque[k] = t;
@@ -621,6 +640,7 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
 #pragma omp barrier
     }
     const Vec3 g = settings_.gravity;
+    const real alpha = settings_.local_damping;
     const std::ptrdiff_t nn = std::ptrdiff_t(n);
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < nn; ++i) {
@@ -635,6 +655,10 @@ void Simulation::contact_forces(const Law& law, real half_dt) {
       }
       if (s.clump[i] >= 0) continue;
       s.force[i] += s.body_mass[i] * g;
+      if (alpha > 0) {
+        damp_locally(s.force[i], s.velocity[i], alpha);
+        damp_locally(s.torque[i], s.angular_velocity[i], alpha);
+      }
       if (half_dt > 0) {
         s.velocity[i] += (half_dt / s.body_mass[i]) * s.force[i];
         s.angular_velocity[i] += (half_dt * s.inverse_inertia[i]) * s.torque[i];

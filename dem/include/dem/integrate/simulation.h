@@ -30,6 +30,11 @@ struct SimulationSettings {
   /// Evaluate the linear law without rolling (the common elastic case) with the SIMD kernel of
   /// linear_contact_block.h; results are bit-identical to the scalar loop (false: scalar loop).
   bool vector_contacts = true;
+  /// Cundall's non-viscous ("local") damping, 0 <= alpha < 1: every component of a body's
+  /// unbalanced force (contacts + gravity) and torque loses alpha times its magnitude against
+  /// the body's velocity, F_i -= alpha |F_i| sign(v_i) (PFC's "local damping", Yade's
+  /// NewtonIntegrator damping). 0 = off: dissipation only in the contacts (restitution).
+  real local_damping = 0;
 };
 
 /// One contact of the current state, for snapshots and the coupling layer.
