@@ -1,6 +1,7 @@
 # dem: the discrete element core. Depends on Eigen, HDF5 and OpenMP only (no deal.II here).
 add_library(dem
   src/analysis/bed.cc
+  src/analysis/heap_profile.cc
   src/contact/contact_law.cc
   src/contact/linear_contact_block.cc
   src/integrate/rigid_rotation.cc

@@ -1,14 +1,17 @@
 // Bed analyses on lattices with known answers: bed height and bulk density of a simple cubic
 // packing (solid fraction pi/6), exact sphere-slab volumes, layer solid fractions, coordination
 // (6 (n-1)/n on an n^3 cubic lattice), contact radius sqrt(R* delta), class-pair counts, and the
-// union volume of overlapping clumps split over layers without double counting.
+// union volume of overlapping clumps split over layers without double counting; the heap
+// profile fits (angle of repose) on lattice cones of known angle with and without a skirt.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "dem/analysis/bed.h"
+#include "dem/analysis/heap_profile.h"
 #include "dem/particles/clump_shapes.h"
 #include "scene_helpers.h"
 
@@ -258,6 +261,91 @@ TEST(UnitBedAnalysis, ReportFilesAndBadClassLabels) {
   std::filesystem::remove_all(dir);
   cls[3] = 2;
   EXPECT_THROW(analysis::contact_statistics(sim.system(), sim.contacts(), cls, 1, 1.0), InputError);
+}
+
+// A synthetic heap: spheres of diameter d on a cubic lattice of spacing a (a < d: the spheres
+// overlap, so that the surface is resolved finer than a grain) fill a cone of height H and
+// angle theta standing on the floor z = 0 (every centre with r <= z <= H - rho tan(theta)), and,
+// with a skirt, a one-grain layer (centres at z = d/2) out to three times the cone's radius.
+struct SyntheticHeap {
+  std::vector<Vec3> centre;
+  std::vector<real> radius;
+};
+SyntheticHeap synthetic_heap(real theta, real height, real d, real a, bool skirt) {
+  SyntheticHeap heap;
+  const real r = 0.5 * d, t = std::tan(theta), base = height / t;
+  const real reach = skirt ? 3 * base : base;
+  const int n = int(reach / a) + 1;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const real x = i * a, y = j * a, rho = std::hypot(x, y);
+      if (rho > reach) continue;
+      const real top = std::max(height - rho * t, skirt ? r : real(-1));
+      for (real z = r; z <= top + 1e-12; z += a) {
+        heap.centre.emplace_back(x, y, z);
+        heap.radius.push_back(r);
+      }
+    }
+  return heap;
+}
+
+analysis::HeapFit fit_synthetic(real theta_deg, bool skirt) {
+  const real d = 2e-3, a = 0.25e-3, height = 8e-3;
+  const auto heap = synthetic_heap(theta_deg * pi / 180, height, d, a, skirt);
+  analysis::HeapProfileSettings settings;
+  settings.sectors = 8;
+  settings.bin = a;
+  return analysis::fit_heap(analysis::heap_profile(heap.centre, heap.radius, settings), 1.5 * d);
+}
+
+// The flank fit above the skirt returns the cone angle within 1.5 deg with and without a
+// one-grain skirt spread out to three cone radii; the window fit (0.2-0.8 h_max over all bins)
+// gives the same on the bare cone but is pulled flat by the skirt (the skirt's height, one
+// grain, lies inside the window of a heap less than five grains high); the lab estimate
+// atan((h_peak - s) / r_base) finds the cone angle within 2 deg. Skirt level s = 1.5 d, cone
+// height 8 mm = 4 d (the coke heaps of session 6 were ~1.5 d high), bins of a = d / 8.
+TEST(VerificationHeapProfile, FlankFitAboveTheSkirtFindsTheConeAngle) {
+  const real deg = 180 / pi;
+  for (const real theta : {20.0, 31.0, 40.0}) {
+    const auto bare = fit_synthetic(theta, false);
+    const auto skirted = fit_synthetic(theta, true);
+    SCOPED_TRACE(theta);
+    ASSERT_EQ(bare.flank.sectors, 8u);
+    ASSERT_EQ(skirted.flank.sectors, 8u);
+    std::printf("theta %g: bare flank %.2f window %.2f lab %.2f | skirt flank %.2f window %.2f lab %.2f\n", theta,
+                bare.flank.mean * deg, bare.window.mean * deg, bare.lab.mean * deg, skirted.flank.mean * deg,
+                skirted.window.mean * deg, skirted.lab.mean * deg);
+    EXPECT_NEAR(bare.flank.mean * deg, theta, 1.5);
+    EXPECT_NEAR(skirted.flank.mean * deg, theta, 1.5);
+    EXPECT_NEAR(bare.window.mean * deg, theta, 1.5);
+    EXPECT_NEAR(bare.window.mean * deg, bare.flank.mean * deg, 1.5);
+    EXPECT_GT(std::abs(skirted.window.mean * deg - theta), 5.0);  // the old fit fails on the skirt
+    // The lab estimate within 2 deg: in most sectors the peak bin lies off the axis, below the apex.
+    EXPECT_NEAR(skirted.lab.mean * deg, theta, 2.0);
+    EXPECT_NEAR(bare.lab.mean * deg, theta, 2.0);
+  }
+}
+
+// One sector by hand: a straight flank h = 10 - k (bins of 1) over a skirt of height 1 at the
+// skirt level s = 1.5: the flank bins are those between s + 0.2 (10 - s) and s + 0.8 (10 - s)
+// from the peak up to the first bin below s; a bump of the skirt beyond does not count.
+TEST(UnitHeapProfile, SectorFitStopsAtTheFirstBinBelowTheSkirt) {
+  std::vector<real> h = {10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 1, 1, 5, 1, 1};
+  const auto f = analysis::fit_heap_sector(h, 1.0, 1.5);
+  EXPECT_EQ(f.peak_height, 10);
+  EXPECT_EQ(f.flank_bins, 5u);  // 3.2 < h < 8.3 from the peak to bin 8: h = 8, 7, 6, 5, 4
+  EXPECT_NEAR(f.flank_angle, pi / 4, 1e-12);
+  // The surface drops to 1.5 between bin 8 (h = 2, r = 8.5) and bin 9 (h = 1, r = 9.5).
+  EXPECT_NEAR(f.base_radius, 9.0, 1e-12);
+  EXPECT_NEAR(f.lab_angle, std::atan(8.5 / 9.0), 1e-12);
+  // The window fit takes 2 < h < 8 everywhere: 7, 6, 5, 4, 3 and the bump 5 at r = 12.5.
+  EXPECT_EQ(f.window_bins, 6u);
+  // No heap above the skirt: nothing fitted but the window.
+  const auto flat = analysis::fit_heap_sector({1, 1, 1}, 1.0, 1.5);
+  EXPECT_TRUE(std::isnan(flat.flank_angle));
+  EXPECT_TRUE(std::isnan(flat.lab_angle));
+  EXPECT_EQ(analysis::angle_statistics({flat.flank_angle}).sectors, 0u);
+  EXPECT_THROW(analysis::heap_profile({Vec3::Zero()}, {1.0}, analysis::HeapProfileSettings{}), InputError);
 }
 
 }  // namespace
