@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "dem/particles/insertion.h"
@@ -200,6 +201,48 @@ TEST(VerificationWalls, PiServoReachesAndHoldsStressLevels) {
     EXPECT_LT(hi / target, 1.2) << target << " Pa";
     from = target;
   }
+}
+
+// The servo alone (no particles): a plate on a bed that creeps away from it at speed c under a
+// sinusoidal load, sigma = K (d - c t) + A sin(2 pi t / T), d the plate's travel along its axis;
+// K, the gain g = 1 / (K tau) and the integral time as the DSR preload uses them (tau = 0.02 T,
+// tau_i = 0.25 T). To follow the bed the plate must move at c on average, which the integral
+// term I supplies; since dI/dt = g e / tau_i, the mean error over a window is
+// tau_i (I_end - I_start) / (g T_window), zero in the periodic steady state. The reset of the
+// integral (the default) clears I whenever the ripple turns the error against it, and the
+// plate then trails the bed with a steady error (a proportional servo's is c / g = 20 %).
+TEST(VerificationWalls, PiServoWithoutResetHoldsTheMeanStressUnderASinusoidalLoad) {
+  const real period = 1, target = 100, stiffness = 1e5;  // [s], [Pa], [Pa/m]
+  const real area = 1e-4, tau = 0.02 * period, creep = 0.2 * target / (stiffness * tau);
+  const std::size_t steps_per_period = 2000;
+  const real dt = period / real(steps_per_period);
+  const auto mean_error = [&](bool reset) {  // relative mean error over periods 10-20
+    WallMotion servo;
+    servo.kind = WallMotion::Kind::servo;
+    servo.axis = -Vec3::UnitZ();
+    servo.area = area;
+    servo.target_stress = target;
+    servo.servo_gain = 1 / (stiffness * tau);
+    servo.servo_integral_time = 0.25 * period;
+    servo.servo_reset_integral_on_overshoot = reset;
+    servo.max_speed = 100 * creep;
+    Wall plate("plate", PlaneGeometry{Vec3::Zero(), -Vec3::UnitZ()}, 0, servo);
+    real sum = 0;
+    for (std::size_t k = 0; k < 20 * steps_per_period; ++k) {
+      const real t = real(k) * dt;
+      const real stress = stiffness * (plate.displacement().dot(servo.axis) - creep * t) +
+                          0.5 * target * std::sin(2 * pi * t / period);
+      plate.force = -stress * area * servo.axis;  // the bed pushes back against the axis
+      EXPECT_NEAR(plate.normal_stress(), stress, 1e-9 * target);
+      if (k >= 10 * steps_per_period) sum += target - plate.normal_stress();
+      plate.advance(t, dt);
+    }
+    return sum / (10 * steps_per_period) / target;
+  };
+  const real held = mean_error(false), reset = mean_error(true);
+  std::printf("servo under a sinusoidal load: mean error %.3g (no reset), %.3g (reset)\n", held, reset);
+  EXPECT_LT(std::abs(held), 1e-6);
+  EXPECT_GT(reset, 0.02);
 }
 
 }  // namespace

@@ -240,9 +240,10 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
     servo.target_stress = test.normal_preload;
     const real k_contact = 4 * sample.element_radius * sample.pitch.normal.maxwell_stiffness;
     servo.servo_gain = bed_servo_gain(servo.area, k_contact, 2 * disc_radius, disc.lattice_spacing, gap, 0.02 * period);
-    // Proportional only: the integral action is added below on the commanded stress (no reset, so
-    // the stress ripple at 2 xi f does not clear it while the pitch creeps under the load).
-    servo.servo_integral_time = 0;
+    // PI with the integral time a quarter period, without the reset of the integral (the stress
+    // ripple at 2 xi f would clear it every half period while the pitch creeps under the load).
+    servo.servo_integral_time = 0.25 * period;
+    servo.servo_reset_integral_on_overshoot = false;
     servo.max_speed = 0.1 * gap / period;
     walls[1].motion() = servo;
   }
@@ -250,17 +251,7 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   run.setup();  // at rest: the contacts start force-free
   // Pressing (a whole number of periods, so the oscillation below starts at phase 0).
   const std::size_t preload_steps = preload ? steps_per_cycle * std::size_t(test.preload_cycles) : 0;
-  real servo_integral = 0;  // [Pa]: PI servo v = g (e + integral), d integral / dt = e / tau_i
-  const auto press = [&] {
-    if (!preload) return;
-    WallMotion& m = run.walls()[1].motion();
-    servo_integral += (test.normal_preload - run.walls()[1].normal_stress()) * run.settings().time_step / (0.25 * period);
-    m.target_stress = test.normal_preload + servo_integral;
-  };
-  for (std::size_t k = 0; k < preload_steps; ++k) {
-    press();
-    run.step();
-  }
+  run.run(preload_steps);
   WallMotion& motion = run.walls()[1].motion();
   motion.rotation_axis = Vec3::UnitZ();
   motion.rotation_centre = Vec3(0, 0, gap);
@@ -273,7 +264,6 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
   real angle = 0;  // the rotation the contacts see: sum of omega(t) dt
   real stress_sum = 0, stress_square_sum = 0, gap_sum = 0;
   for (std::size_t k = 0; k < total; ++k) {
-    press();
     run.step();
     angle += run.walls()[1].angular_velocity().z() * run.settings().time_step;
     if (k >= fit_start) {

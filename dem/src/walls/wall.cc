@@ -127,10 +127,10 @@ void Wall::advance(real time, real dt) {
       const real error = m.target_stress - normal_stress();
       real integral = m.servo_integral;
       if (m.servo_integral_time > 0) {
-        // Reset (a Clegg-type integrator): the integral restarts from zero when the error
-        // turns against it, so the speed stored while a loose bed was compacting does not drive
-        // the plunger past the target once the bed jams (the windup overshoot).
-        if (error * integral < 0) integral = 0;
+        // Reset (a Clegg-type integrator, unless switched off): the integral restarts from zero
+        // when the error turns against it, so the speed stored while a loose bed was compacting
+        // does not drive the plunger past the target once the bed jams (the windup overshoot).
+        if (m.servo_reset_integral_on_overshoot && error * integral < 0) integral = 0;
         integral = std::clamp(integral + m.servo_gain * error * dt / m.servo_integral_time,
                               -m.max_speed, m.max_speed);
         motion_.servo_integral = integral;

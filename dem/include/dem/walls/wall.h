@@ -58,6 +58,13 @@ struct WallMotion {
   // docs/dem-numerics.md (servo) and dem/walls/servo.h for the gain of a granular bed.
   real servo_integral_time = 0;  ///< tau_i [s]; 0: proportional only
   real servo_integral = 0;       ///< state: the integral term I [m/s] (reset by a new motion)
+  // Reset of the integral when the error turns against it (e I < 0, a Clegg-type integrator).
+  // true (the default): the speed stored while a loose bed compacts does not drive the plunger
+  // past the target once the bed jams (the windup overshoot). false: a plain PI; use it where
+  // the stress ripples about the target (a periodic load such as the DSR plate's oscillation):
+  // the reset would clear the integral every half period and leave nearly the proportional
+  // servo's steady error on a bed that creeps.
+  bool servo_reset_integral_on_overshoot = true;
   // Rotation about rotation_axis through rotation_centre: angle(t) = rotation_rate t +
   // rotation_amplitude sin(2 pi rotation_frequency t).
   Vec3 rotation_axis = Vec3::UnitZ();
