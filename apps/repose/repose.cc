@@ -3,12 +3,24 @@
 // The sample (thesis 5.6.1: 10 g) is fed into a conical funnel whose orifice is held above a
 // flat floor; the grains run out and form a heap. When the heap has come to rest its surface
 // is sampled in azimuthal sectors around the funnel axis: in each sector, the surface height
-// h(r) of a radial bin is the highest sphere top in it; a straight line is fitted to the bins
-// of the flank (0.2 h_max < h < 0.8 h_max) and the sector's angle is atan(-slope). The angle
-// of repose is the mean over the sectors (the scatter is their standard deviation). The
-// thesis calibrated the inter-particle friction on it (31 deg <-> mu = 0.27).
+// h(r) of a radial bin is the highest sphere top in it (dem/analysis/heap_profile.h). The heap
+// is the part of the surface above a skirt height (Fit/skirt_height_grains; lower bins are the
+// scattered layer around it), its flank the bins from the peak outwards to the first bin below
+// the skirt that lie within 0.2-0.8 of the peak height above the skirt; a straight line fitted
+// to them gives the sector's angle atan(-slope). The angle of repose is the mean over the
+// sectors (the scatter is their standard deviation). Also reported: the lab estimate
+// atan((h_peak - s) / r_base) and the window fit of sessions 1-6 (every bin with
+// 0.2 h_max < h < 0.8 h_max). The thesis calibrated the inter-particle friction on it
+// (31 deg <-> mu = 0.27).
+//
+// Gate (Funnel/gate_open_time_s > 0): a flat plate just under the outlet holds the sample in the
+// funnel while it is fed and settles; at the opening time it slides away horizontally.
+// Refit (Fit/only_from = a finished run directory): the fits of its profile.csv, no simulation.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <limits>
+#include <sstream>
 #include <iomanip>
 #include <iostream>
 
@@ -16,7 +28,9 @@
 #include "common/grain_sample.h"
 #include "common/parameters.h"
 #include "common/scene_parameters.h"
+#include "dem/analysis/heap_profile.h"
 #include "dem/core/error.h"
+#include "dem/io/csv_reader.h"
 #include "dem/io/csv_writer.h"
 #include "dem/io/particle_output.h"
 #include "dem/io/progress.h"
@@ -48,11 +62,27 @@ void declare(ParameterHandler& prm) {
                "Layers mode: time over which the layers are released into the funnel [s]. Rain "
                "mode: the next release waits until the slot is free.");
   declare_real(prm, "run_time_s", 2.0, 0, 1e4,
-               "Simulated time after the last layer, for the outflow and the heap to come to rest [s].");
+               "Simulated time after the last layer (with a gate: after the gate opens), for the "
+               "outflow and the heap to come to rest [s].");
+  declare_real(prm, "gate_open_time_s", 0, 0, 1e4,
+               "0 = no gate (the grains run out as they are fed). > 0: a flat plate just under the "
+               "outlet holds the sample in the funnel until this time, then slides away "
+               "horizontally (how the lab fills the funnel before it lets the sample run). The "
+               "feed must be done and the grains settled by then (rms speed < 0.05 m/s), or the "
+               "run stops with an error [s].");
+  declare_real(prm, "gate_speed_m_s", 0.5, 1e-3, 1e2, "Speed at which the opened gate slides away [m/s].");
   prm.leave_subsection();
   prm.enter_subsection("Fit");
   declare_int(prm, "sectors", 8, 1, 360, "Azimuthal sectors around the funnel axis.");
   declare_real(prm, "bin_mm", 0, 0, 1e3, "Radial bin width [mm]; 0 = the mean grain diameter.");
+  declare_real(prm, "skirt_height_grains", 1.5, 0, 1e3,
+               "Skirt height in mean grain diameters: surface bins lower than this are the "
+               "scattered layer around the heap, not the heap; the flank runs from the peak to the "
+               "first bin below it.");
+  declare_text(prm, "only_from", "",
+               "A finished repose run directory: refit its profile.csv (same Sample, Shapes and "
+               "Random settings as that run, for the grain diameter) without simulating; the "
+               "results go to Output/directory.");
   prm.leave_subsection();
   declare_contact(prm);
   declare_time(prm, 0, 0);
@@ -61,22 +91,121 @@ void declare(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-// Least-squares slope of y(x).
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  const double n = double(x.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    sx += x[k];
-    sy += y[k];
-    sxx += x[k] * x[k];
-    sxy += x[k] * y[k];
+constexpr double gate_settled_rms_speed = 0.05;  // [m/s], the gate opens only on a settled sample
+
+double degrees_or_minus_one(double rad) { return std::isnan(rad) ? -1 : rad * 180 / dem::pi; }
+
+// The outputs of the fit (profile.csv, fits.csv, summary.csv, records); returns the summary line.
+struct HeapFacts {
+  double grains = 0, friction = 0, spheres_left_in_funnel = 0, kinetic_energy = 0;
+};
+std::string write_fit(dem::io::RunDirectory& dir, const dem::analysis::HeapProfile& profile,
+                      double skirt, const HeapFacts& facts) {
+  using dem::analysis::HeapFit;
+  const HeapFit fit = dem::analysis::fit_heap(profile, skirt);
+  dem::io::CsvTable table({"sector", "r_mm", "h_mm"});
+  for (std::size_t q = 0; q < profile.height.size(); ++q)
+    for (std::size_t k = 0; k < profile.height[q].size(); ++k)
+      table.add_row({double(q), profile.radius(k) * 1e3, profile.height[q][k] * 1e3});
+  dem::io::CsvTable fits({"sector", "flank_bins", "angle_deg", "peak_height_mm", "base_radius_mm",
+                          "lab_angle_deg", "window_bins", "window_angle_deg"});
+  for (std::size_t q = 0; q < fit.sectors.size(); ++q) {
+    const auto& f = fit.sectors[q];
+    fits.add_row({double(q), double(f.flank_bins), degrees_or_minus_one(f.flank_angle), f.peak_height * 1e3,
+                  std::isnan(f.base_radius) ? -1 : f.base_radius * 1e3, degrees_or_minus_one(f.lab_angle),
+                  double(f.window_bins), degrees_or_minus_one(f.window_angle)});
   }
-  const double d = n * sxx - sx * sx;
-  return d > 0 ? (n * sxy - sx * sy) / d : 0;
+  const double deg = 180 / dem::pi;
+  dem::io::CsvTable summary({"grains", "friction", "angle_of_repose_deg", "angle_std_deg", "sectors_fitted",
+                             "lab_angle_deg", "lab_angle_std_deg", "window_angle_deg", "window_angle_std_deg",
+                             "window_sectors_fitted", "skirt_height_mm", "spheres_left_in_funnel",
+                             "kinetic_energy_J"});
+  summary.add_row({facts.grains, facts.friction, degrees_or_minus_one(fit.flank.mean), fit.flank.std_dev * deg,
+                   double(fit.flank.sectors), degrees_or_minus_one(fit.lab.mean), fit.lab.std_dev * deg,
+                   degrees_or_minus_one(fit.window.mean), fit.window.std_dev * deg, double(fit.window.sectors),
+                   skirt * 1e3, facts.spheres_left_in_funnel, facts.kinetic_energy});
+  table.write(dir.file("profile.csv"), {"heap surface: highest sphere top per radial bin and sector"});
+  fits.write(dir.file("fits.csv"),
+             {"per sector: angle_deg = flank fit above the skirt (bins from the peak to the first one below "
+              "the skirt, within 0.2-0.8 of the peak height above the skirt); lab_angle_deg = "
+              "atan((h_peak - skirt) / r_base); window_angle_deg = the fit of sessions 1-6 (every bin with "
+              "0.2 < h/h_max < 0.8); -1 = not fitted (fewer than 2 bins, or no heap above the skirt)"});
+  summary.write(dir.file("summary.csv"),
+                {"angle of repose = mean of the sector flank fits above the skirt; -1 = no sector fitted"});
+  for (const char* f : {"summary.csv", "fits.csv", "profile.csv"}) dir.add_output(f);
+  dir.record("angle_of_repose_deg", degrees_or_minus_one(fit.flank.mean));
+  dir.record("angle_std_deg", fit.flank.std_dev * deg);
+  dir.record("lab_angle_deg", degrees_or_minus_one(fit.lab.mean));
+  dir.record("window_angle_deg", degrees_or_minus_one(fit.window.mean));
+  dir.record("skirt_height_mm", skirt * 1e3);
+  std::ostringstream line;
+  line << std::setprecision(4) << "angle of repose " << degrees_or_minus_one(fit.flank.mean) << " +- "
+       << fit.flank.std_dev * deg << " deg (" << fit.flank.sectors << " sectors, flank above the skirt at "
+       << skirt * 1e3 << " mm), lab estimate " << degrees_or_minus_one(fit.lab.mean) << " +- "
+       << fit.lab.std_dev * deg << " deg, window fit (0.2-0.8 h_max, sessions 1-6) "
+       << degrees_or_minus_one(fit.window.mean) << " +- " << fit.window.std_dev * deg << " deg";
+  return line.str();
+}
+
+// Fit/only_from: the profile.csv of a finished run (sector, r_mm, h_mm), checked against the bin
+// width of these parameters.
+dem::analysis::HeapProfile read_profile(const std::filesystem::path& run, double bin) {
+  const dem::io::CsvFile csv(run / "profile.csv");
+  const std::size_t cs = csv.column("sector"), cr = csv.column("r_mm"), ch = csv.column("h_mm");
+  dem::analysis::HeapProfile p;
+  p.bin = bin;
+  for (std::size_t row = 0; row < csv.n_rows(); ++row) {
+    const double q = csv.number(row, cs), r = 1e-3 * csv.number(row, cr), h = 1e-3 * csv.number(row, ch);
+    if (q < 0 || q != std::floor(q) || q > 1e4) throw dem::InputError(csv.where(row, cs) + "not a sector number");
+    const std::size_t sq = std::size_t(q);
+    if (sq >= p.height.size()) p.height.resize(sq + 1);
+    const std::size_t k = p.height[sq].size();
+    if (std::abs(r - p.radius(k)) > 1e-3 * bin)
+      throw dem::InputError(dem::cat(csv.where(row, cr), "bin centre ", r * 1e3, " mm where these parameters give ",
+                                     p.radius(k) * 1e3, " mm (bin ", bin * 1e3,
+                                     " mm): use the run's Sample, Shapes, Random and Fit/bin_mm settings"));
+    p.height[sq].push_back(h);
+  }
+  if (p.height.empty()) throw dem::InputError(csv.path().string() + ": no profile rows");
+  return p;
+}
+
+int refit(ParameterHandler& prm, const CommandContext& context, const std::filesystem::path& source,
+          const GrainSample& sample, double bin, double skirt) {
+  namespace fs = std::filesystem;
+  const OutputSettings out = read_output(prm, context);
+  if (!fs::is_directory(source)) throw dem::InputError("Fit/only_from: '" + source.string() + "' is not a directory");
+  if (fs::exists(out.directory) && fs::equivalent(out.directory, source))
+    throw dem::InputError("Fit/only_from: the output directory is the run to refit; choose another --out");
+  const dem::analysis::HeapProfile profile = read_profile(source, bin);
+  HeapFacts facts;
+  facts.grains = double(sample.grains.size());
+  facts.friction = sample.materials.pair(0, 0).friction;
+  if (fs::exists(source / "summary.csv")) {  // the run's own facts
+    const dem::io::CsvFile s(source / "summary.csv");
+    if (s.n_rows() > 0) {
+      const auto take = [&](const char* name, double& v) {
+        if (const auto c = s.find_column(name)) v = s.number(0, *c);
+      };
+      take("grains", facts.grains);
+      take("friction", facts.friction);
+      take("spheres_left_in_funnel", facts.spheres_left_in_funnel);
+      take("kinetic_energy_J", facts.kinetic_energy);
+    }
+  }
+  dem::io::RunDirectory dir(out.directory, "repose");
+  dir.set_inputs(parameters_as_json(prm), context.parameter_file);
+  dir.record("refit_of", fs::absolute(source).string());
+  dir.record("bin_mm", bin * 1e3);
+  dir.start_phase("fit");
+  const std::string line = write_fit(dir, profile, skirt, facts);
+  dir.finish();
+  std::cout << "anode repose (refit of " << source.string() << "): " << line
+            << "\n  output: " << dir.path().string() << '\n';
+  return 0;
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
-  const OutputSettings out = read_output(prm, context);
   prm.enter_subsection("Random");
   const std::uint64_t seed = std::uint64_t(prm.get_integer("seed"));
   prm.leave_subsection();
@@ -90,11 +219,22 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const bool rain = prm.get("feed_mode") == "rain";
   const double slot_height = 1e-3 * prm.get_double("slot_height_mm");
   const double run_time = prm.get_double("run_time_s");
+  const double gate_open = prm.get_double("gate_open_time_s");
+  const double gate_speed = prm.get_double("gate_speed_m_s");
   prm.leave_subsection();
   prm.enter_subsection("Fit");
   const int sectors = int(prm.get_integer("sectors"));
   double bin = 1e-3 * prm.get_double("bin_mm");
+  const double skirt_grains = prm.get_double("skirt_height_grains");
+  const std::string only_from = prm.get("only_from");
   prm.leave_subsection();
+  // Radial bins and the skirt height from the mean grain diameter.
+  double mean_diameter = 0;
+  for (const auto& g : sample.grains) mean_diameter += g.diameter / double(sample.grains.size());
+  if (bin <= 0) bin = mean_diameter;
+  const double skirt = skirt_grains * mean_diameter;
+  if (!only_from.empty()) return refit(prm, context, only_from, sample, bin, skirt);
+  const OutputSettings out = read_output(prm, context);
   if (!(r_top > r_out))
     throw dem::InputError("Funnel/top_diameter_mm must be larger than Funnel/orifice_diameter_mm");
   double unused = 0;
@@ -112,6 +252,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   walls.emplace_back("floor", dem::PlaneGeometry{dem::Vec3::Zero(), dem::Vec3::UnitZ()}, sample.wall_material);
   walls.emplace_back("funnel", dem::ConeGeometry{apex, dem::Vec3::UnitZ(), half, a_out, a_top},
                      sample.wall_material);
+  const bool gated = gate_open > 0;
   const double z_top = apex.z() + a_top;
   // Layers go in at the top of the funnel, inside its top radius.
   dem::FeedArea area;
@@ -133,6 +274,21 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (2 * feeder.max_bounding_radius() >= 2 * r_out)
     throw dem::InputError(dem::cat("Funnel/orifice_diameter_mm = ", 2e3 * r_out,
                                    " mm is not wider than the largest grain (", 2e3 * b, " mm)"));
+  // The gate: a square plate a tenth of the largest grain radius under the outlet, wider than the
+  // outlet by two grains on each side; it opens along +x and stops once clear of the outlet. A
+  // constant-velocity wall is displaced by v t (absolute time): its reference lies at -v t_open
+  // and it starts displaced by +v t_open, so that it is under the outlet until t_open.
+  const double z_gate = z_out - 0.1 * b, gate_half = r_out + 2 * b;
+  if (gated) {
+    if (!(z_gate > b))
+      throw dem::InputError(dem::cat("Funnel/gate_open_time_s: the outlet (", 1e3 * z_out,
+                                     " mm) is too low for a gate under it; raise Funnel/orifice_height_mm"));
+    dem::RectangleGeometry plate;
+    plate.centre = dem::Vec3(-gate_speed * gate_open, 0, z_gate);
+    plate.half_u = plate.half_v = gate_half;
+    walls.emplace_back("gate", plate, sample.wall_material);
+  }
+  const std::size_t gate_wall = walls.size() - 1;
   dem::ParticleSystem system(sample.materials, density_scale);
   const double z_insert = z_top - 2 * b;
   auto release = [&]() {
@@ -155,10 +311,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     if (settings.skin <= 0) settings.skin = 0.5 * r_min;
   }
   dem::Simulation sim(system, std::move(walls), settings);
+  if (gated) sim.walls()[gate_wall].set_state(dem::Vec3(gate_speed * gate_open, 0, 0), 0, dem::Vec3::Zero(), 0);
   sim.setup();
   const double dt = sim.settings().time_step;
   const std::size_t n_layers = rain ? 1 : feeder.layers_needed();
   const double interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
+  if (gated && !rain && interval * double(n_layers - 1) >= gate_open)
+    throw dem::InputError(dem::cat("Funnel/gate_open_time_s = ", gate_open, " s: the layers are fed until ",
+                                   interval * double(n_layers - 1), " s; open the gate later"));
 
   dem::io::RunDirectory dir(out.directory, "repose");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
@@ -167,13 +327,52 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.record("time_step_s", dt);
 
   dir.start_phase("simulate");
-  const double t_end = interval * double(n_layers - 1) + run_time;
+  const double t_end = (gated ? gate_open : interval * double(n_layers - 1)) + run_time;
   dem::io::Progress progress("repose", t_end, context.quiet);
   const bool log_lines = !context.quiet && !dem::io::Progress::stderr_is_terminal();
   double next_log = 0.1 * t_end;
   double next_layer = interval;
+  // Gate: closed until gate_open, then sliding along +x until its trailing edge clears the outlet
+  // by two grains.
+  enum class Gate { none, closed, opening, open } gate = gated ? Gate::closed : Gate::none;
+  double lowest_while_closed = std::numeric_limits<double>::infinity(), gate_cleared = -1;
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
+    if (gate == Gate::closed) {
+      for (std::size_t i = 0; i < system.spheres.size(); ++i)
+        lowest_while_closed = std::min(lowest_while_closed, system.spheres.position[i].z() - system.spheres.radius[i]);
+      if (sim.time() >= gate_open - 0.5 * dt) {
+        const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
+        std::string why;
+        if (!feeder.done())
+          why = dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains were fed");
+        else if (!(v_rms < gate_settled_rms_speed))
+          why = dem::cat("the grains are not settled (rms speed ", v_rms, " m/s >= ", gate_settled_rms_speed, " m/s)");
+        if (!why.empty()) {
+          dir.fail("gate opening at " + std::to_string(gate_open) + " s: " + why);
+          throw dem::SimulationError(dem::cat("repose: at Funnel/gate_open_time_s = ", gate_open, " s ", why,
+                                              "; open the gate later"));
+        }
+        dem::io::Json rec = dem::io::Json::object();
+        rec.set("open_time_s", gate_open);
+        rec.set("speed_m_s", gate_speed);
+        rec.set("height_mm", 1e3 * z_gate);
+        rec.set("rms_speed_at_open_m_s", v_rms);
+        rec.set("lowest_sphere_bottom_while_closed_mm", 1e3 * lowest_while_closed);
+        dir.record("gate", rec);
+        dem::WallMotion m;
+        m.kind = dem::WallMotion::Kind::constant_velocity;
+        m.velocity = dem::Vec3(gate_speed, 0, 0);
+        sim.walls()[gate_wall].motion() = m;
+        gate = Gate::opening;
+      }
+    } else if (gate == Gate::opening &&
+               sim.walls()[gate_wall].displacement().x() - gate_speed * gate_open - gate_half > r_out + 2 * b) {
+      sim.walls()[gate_wall].motion() = dem::WallMotion{};
+      gate_cleared = sim.time();
+      dir.record("gate_cleared_time_s", gate_cleared);
+      gate = Gate::open;
+    }
     if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt &&
         dem::highest_sphere_top(system) < (rain ? slot_bottom : z_insert - 2 * b)) {
       release();
@@ -195,69 +394,28 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                                    "slowly); widen Funnel/orifice_diameter_mm or lengthen run_time_s"));
   }
 
-  // --- Heap surface and fit.
+  // --- Heap surface and fit (grains still in or at the funnel are left out).
   dir.start_phase("fit");
   const auto& s = system.spheres;
-  if (bin <= 0) {
-    double sum = 0;
-    for (const auto& g : sample.grains) sum += g.diameter;
-    bin = sum / double(sample.grains.size());
-  }
-  double r_max = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) r_max = std::max(r_max, std::hypot(s.position[i].x(), s.position[i].y()));
-  const std::size_t n_bins = std::size_t(r_max / bin) + 1;
-  dem::io::CsvTable profile({"sector", "r_mm", "h_mm"});
-  dem::io::CsvTable fits({"sector", "bins_fitted", "angle_deg"});
-  std::vector<double> angles;
   double still_in_funnel = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.position[i].z() > z_out) still_in_funnel += 1;
-  for (int q = 0; q < sectors; ++q) {
-    std::vector<double> h(n_bins, 0);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      if (s.position[i].z() > z_out - b) continue;  // grains still in or at the funnel
-      double phi = std::atan2(s.position[i].y(), s.position[i].x());
-      if (phi < 0) phi += 2 * dem::pi;
-      if (int(phi / (2 * dem::pi) * sectors) % sectors != q) continue;
-      const std::size_t k = std::size_t(std::hypot(s.position[i].x(), s.position[i].y()) / bin);
-      h[k] = std::max(h[k], s.position[i].z() + s.radius[i]);
-    }
-    const double h_max = *std::max_element(h.begin(), h.end());
-    std::vector<double> x, y;
-    for (std::size_t k = 0; k < n_bins; ++k) {
-      profile.add_row({double(q), (k + 0.5) * bin * 1e3, h[k] * 1e3});
-      // The flank: outside the peak bin, between 20 % and 80 % of the peak height.
-      if (h[k] > 0.2 * h_max && h[k] < 0.8 * h_max) {
-        x.push_back((k + 0.5) * bin);
-        y.push_back(h[k]);
-      }
-    }
-    const double angle = x.size() >= 2 ? std::atan(-slope(x, y)) * 180 / dem::pi : -1;
-    fits.add_row({double(q), double(x.size()), angle});
-    if (x.size() >= 2) angles.push_back(angle);
-  }
-  double mean = 0, sd = 0;
-  for (const double a : angles) mean += a / double(angles.size());
-  for (const double a : angles) sd += (a - mean) * (a - mean) / std::max<double>(1, double(angles.size()) - 1);
-  sd = std::sqrt(sd);
+  dem::analysis::HeapProfileSettings hs;
+  hs.sectors = sectors;
+  hs.bin = bin;
+  hs.max_centre_z = z_out - b;
+  const auto profile = dem::analysis::heap_profile(s.position, s.radius, hs);
   dir.start_phase("output");
-  profile.write(dir.file("profile.csv"), {"heap surface: highest sphere top per radial bin and sector"});
-  fits.write(dir.file("fits.csv"), {"angle of each sector's flank fit (0.2 < h/h_max < 0.8)"});
-  dem::io::CsvTable summary({"grains", "friction", "angle_of_repose_deg", "angle_std_deg", "sectors_fitted",
-                             "spheres_left_in_funnel", "kinetic_energy_J"});
-  summary.add_row({double(system.n_clumps()), sample.materials.pair(0, 0).friction, mean, sd,
-                   double(angles.size()), still_in_funnel, system.kinetic_energy()});
-  summary.write(dir.file("summary.csv"), {"angle of repose = mean of the sector flank fits"});
+  HeapFacts facts{double(system.n_clumps()), sample.materials.pair(0, 0).friction, still_in_funnel,
+                  system.kinetic_energy()};
+  const std::string line = write_fit(dir, profile, skirt, facts);
   dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
-  for (const char* f : {"summary.csv", "fits.csv", "profile.csv", "spheres.vtu"}) dir.add_output(f);
-  dir.record("angle_of_repose_deg", mean);
-  dir.record("angle_std_deg", sd);
+  dir.add_output("spheres.vtu");
   dir.record("final_kinetic_energy_J", system.kinetic_energy());
   dir.finish();
   std::cout << std::setprecision(4) << "anode repose: " << system.n_clumps() << " grains, friction "
-            << sample.materials.pair(0, 0).friction << ": angle of repose " << mean << " +- " << sd
-            << " deg (" << angles.size() << " sectors), kinetic energy " << system.kinetic_energy()
-            << " J\n  output: " << dir.path().string() << '\n';
+            << sample.materials.pair(0, 0).friction << ": " << line << ", kinetic energy "
+            << system.kinetic_energy() << " J\n  output: " << dir.path().string() << '\n';
   return 0;
 }
 
@@ -265,9 +423,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
 
 Command repose_command() {
   return {"repose", "angle of repose: heap poured through a funnel onto a plate (DEM)",
-          "Feeds the sample into a conical funnel above a floor, lets it run out and come to "
-          "rest, and fits straight lines to the heap flank in azimuthal sectors (summary.csv, "
-          "fits.csv, profile.csv, spheres.vtu, run.json).",
+          "Feeds the sample into a conical funnel above a floor (optionally held by a gate under "
+          "the outlet until Funnel/gate_open_time_s), lets it run out and come to rest, and fits "
+          "straight lines to the heap flank above the skirt of scattered grains in azimuthal "
+          "sectors (summary.csv, fits.csv, profile.csv, spheres.vtu, run.json); Fit/only_from "
+          "refits a finished run's profile.csv.",
           declare, run};
 }
 

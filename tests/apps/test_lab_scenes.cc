@@ -129,6 +129,69 @@ TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
   fs::remove_all(out);
 }
 
+// anode repose with a gate under the outlet (Funnel/gate_open_time_s): 24 grains (4-sphere
+// clumps) are fed and held in the funnel, so no sphere reaches below the gate before it opens
+// (the lowest sphere bottom while closed is the gate height, less a contact overlap < 0.25 mm;
+// a grain through the outlet would be a grain diameter, > 3 mm, lower); after it slides away
+// the sample drains (none left in the funnel, all spheres between the floor and the outlet).
+// Opened before the feed is done, the run stops with a simulation error (exit code 3). A refit of
+// the finished run (Fit/only_from) reproduces its fits.
+TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
+  const fs::path out = scratch() / "repose_gate";
+  fs::remove_all(out);
+  const std::string scene = " --set Sample/sample_mass_g=1.0 --set Shapes/spheres_per_clump=4"
+                            " --set Funnel/slot_height_mm=15 --set Funnel/run_time_s=0.2"
+                            " --set Funnel/gate_speed_m_s=1";
+  const Result r = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                         " --set Funnel/gate_open_time_s=0.3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream run(out / "run.json");
+  std::stringstream s;
+  s << run.rdbuf();
+  const std::string json = s.str();
+  const auto number = [&](const std::string& key) {
+    const auto at = json.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return at == std::string::npos ? -1e300 : std::atof(json.c_str() + at + key.size() + 4);
+  };
+  const double gate_mm = number("height_mm");
+  EXPECT_LT(gate_mm, 30.0);  // just under the 30 mm outlet
+  EXPECT_GT(gate_mm, 29.0);
+  EXPECT_GT(number("lowest_sphere_bottom_while_closed_mm"), gate_mm - 0.25);
+  EXPECT_LT(number("rms_speed_at_open_m_s"), 0.05);
+  EXPECT_GT(number("gate_cleared_time_s"), 0.3);
+  auto summary = csv_row(out / "summary.csv");
+  EXPECT_GE(summary["grains"], 20);
+  EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName((out / "spheres.vtu").c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_GE(grid->GetNumberOfPoints(), vtkIdType(summary["grains"]));
+  for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k) {
+    EXPECT_GT(grid->GetPoint(k)[2], 0.0) << "sphere " << k;
+    EXPECT_LT(grid->GetPoint(k)[2], 0.030) << "sphere " << k << " above the outlet";
+  }
+  // Fit/only_from: the refit of the run's profile.csv, without simulating, gives the same fits.
+  const fs::path again = scratch() / "repose_gate_refit";
+  fs::remove_all(again);
+  const Result refit = anode("repose --quiet --out " + again.string() + reference_option() + scene +
+                             " --set Fit/only_from=" + out.string());
+  ASSERT_EQ(refit.code, 0) << refit.err;
+  auto refitted = csv_row(again / "summary.csv");
+  for (const char* column : {"angle_of_repose_deg", "lab_angle_deg", "window_angle_deg", "grains"})
+    EXPECT_NEAR(refitted[column], summary[column], 1e-6) << column;  // profile.csv: 10 digits
+  EXPECT_FALSE(fs::exists(again / "spheres.vtu"));
+  fs::remove_all(again);
+  fs::remove_all(out);
+  // The gate opening before the sample is fed and settled: refused.
+  const Result early = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                             " --set Funnel/gate_open_time_s=0.01");
+  EXPECT_EQ(early.code, 3) << early.err;
+  EXPECT_NE(early.err.find("gate_open_time_s"), std::string::npos) << early.err;
+  fs::remove_all(out);
+}
+
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
