@@ -232,21 +232,23 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
       std::ceil(period / std::min(test.time_step_fraction * critical, period / 200)));
   settings.time_step = period / real(steps_per_cycle);
   const bool preload = test.normal_preload > 0;
-  if (preload) {  // the upper plate: a PI servo on the preload (axis into the disc)
-    WallMotion servo;
-    servo.kind = WallMotion::Kind::servo;
-    servo.axis = -Vec3::UnitZ();
-    servo.area = pi * disc_radius * disc_radius;
-    servo.target_stress = test.normal_preload;
+  // The upper plate: its axis (into the disc) and area give the normal stress on it,
+  // Wall::normal_stress(), compressive > 0; fixed, or with a preload a PI servo on that stress.
+  WallMotion plate;
+  plate.axis = -Vec3::UnitZ();
+  plate.area = pi * disc_radius * disc_radius;
+  if (preload) {
+    plate.kind = WallMotion::Kind::servo;
+    plate.target_stress = test.normal_preload;
     const real k_contact = 4 * sample.element_radius * sample.pitch.normal.maxwell_stiffness;
-    servo.servo_gain = bed_servo_gain(servo.area, k_contact, 2 * disc_radius, disc.lattice_spacing, gap, 0.02 * period);
+    plate.servo_gain = bed_servo_gain(plate.area, k_contact, 2 * disc_radius, disc.lattice_spacing, gap, 0.02 * period);
     // PI with the integral time a quarter period, without the reset of the integral (the stress
     // ripple at 2 xi f would clear it every half period while the pitch creeps under the load).
-    servo.servo_integral_time = 0.25 * period;
-    servo.servo_reset_integral_on_overshoot = false;
-    servo.max_speed = 0.1 * gap / period;
-    walls[1].motion() = servo;
+    plate.servo_integral_time = 0.25 * period;
+    plate.servo_reset_integral_on_overshoot = false;
+    plate.max_speed = 0.1 * gap / period;
   }
+  walls[1].motion() = plate;
   Simulation run(system, std::move(walls), settings);
   run.setup();  // at rest: the contacts start force-free
   // Pressing (a whole number of periods, so the oscillation below starts at phase 0).
@@ -270,7 +272,7 @@ DsrResult run_dsr(const DsrDisc& disc, const DsrSample& sample, const DsrTest& t
       times.push_back(run.time());
       torques.push_back(-run.walls()[1].torque.z());  // torque applied to the sample
       angles.push_back(angle);
-      const real stress = run.walls()[1].force.z() / (pi * disc_radius * disc_radius);  // compressive > 0
+      const real stress = run.walls()[1].normal_stress();  // compressive > 0
       stress_sum += stress;
       stress_square_sum += stress * stress;
       gap_sum += gap + run.walls()[1].displacement().z();
