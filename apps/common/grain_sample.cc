@@ -64,6 +64,14 @@ void declare_grain_sample(ParameterHandler& prm, double sample_mass_g,
   declare_material(prm, "Wall material", wall);
 }
 
+void declare_grain_scene_controls(ParameterHandler& prm) {
+  declare_contact(prm);
+  declare_time(prm, 0, 0);
+  prm.enter_subsection("Random");
+  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
+  prm.leave_subsection();
+}
+
 GrainSample read_grain_sample(ParameterHandler& prm, std::uint64_t seed) {
   GrainSample g;
   prm.enter_subsection("Sample");

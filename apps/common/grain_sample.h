@@ -1,9 +1,10 @@
 #pragma once
-// Parameter sections shared by the dry-packing laboratory scenes (vbd, tilt, repose): the
+// Parameter sections shared by the dry-packing laboratory scenes (vbd, tilt, repose, study): the
 // sample (recipe or sieve fraction, mass, size distribution inside a fraction), the grain shape
-// library, and the grain and wall materials. read_grain_sample() turns them into a population,
-// one material per sieve fraction (its apparent density), a wall material with the particle-wall
-// friction as a pair override, and the GrainSpec list for dem::GrainFeeder.
+// library, the grain and wall materials; and the contact, time and seed sections that follow the
+// scene's own. read_grain_sample() turns the first into a population, one material per sieve
+// fraction (its apparent density), a wall material with the particle-wall friction as a pair
+// override, and the GrainSpec list for dem::GrainFeeder.
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -20,6 +21,10 @@ namespace anode {
 /// Sections "Sample", "Shapes", "Particle material", "Wall material".
 void declare_grain_sample(dealii::ParameterHandler& prm, double sample_mass_g,
                           const std::string& default_recipe, const std::string& default_fraction);
+
+/// Sections "Contact", "Time" (no default time step or duration: the scene derives them) and
+/// "Random" (Random/seed: the population, shapes and insertion), declared after the scene's own.
+void declare_grain_scene_controls(dealii::ParameterHandler& prm);
 
 struct GrainSample {
   dem::Population population;

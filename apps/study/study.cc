@@ -237,11 +237,7 @@ void declare(ParameterHandler& prm) {
                "Time must be those of the run (the cell, stress_scale and the last level are checked "
                "against the state). Empty: run the DEM.");
   prm.leave_subsection();
-  declare_contact(prm);
-  declare_time(prm, 0, 0);
-  prm.enter_subsection("Random");
-  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
-  prm.leave_subsection();
+  declare_grain_scene_controls(prm);
 }
 
 struct LevelResult {

@@ -39,11 +39,7 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "slip_distance_mm", 1, 1e-4, 1e3,
                "Displacement relative to the plate that counts as slip [mm].");
   prm.leave_subsection();
-  declare_contact(prm);
-  declare_time(prm, 0, 0);
-  prm.enter_subsection("Random");
-  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
-  prm.leave_subsection();
+  declare_grain_scene_controls(prm);
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {

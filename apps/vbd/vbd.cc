@@ -83,11 +83,7 @@ void declare(ParameterHandler& prm) {
                "With top_plane = percentile: the percentile of the cell heights [%].");
   declare_real(prm, "history_interval_s", 0.01, 1e-6, 1e3, "Interval of history.csv rows [s].");
   prm.leave_subsection();
-  declare_contact(prm);
-  declare_time(prm, 0, 0);
-  prm.enter_subsection("Random");
-  declare_int(prm, "seed", 1, 0, 2147483647, "Seed of the population, shapes and insertion.");
-  prm.leave_subsection();
+  declare_grain_scene_controls(prm);
 }
 
 struct Phase {
