@@ -15,6 +15,7 @@ add_library(dem
   src/io/particle_output.cc
   src/io/progress.cc
   src/io/run_directory.cc
+  src/io/vtk_reader.cc
   src/io/vtk_writer.cc
   src/neighbors/neighbor_list.cc
   src/particles/clump_library.cc

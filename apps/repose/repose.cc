@@ -15,7 +15,8 @@
 //
 // Gate (Funnel/gate_open_time_s > 0): a flat plate just under the outlet holds the sample in the
 // funnel while it is fed and settles; at the opening time it slides away horizontally.
-// Refit (Fit/only_from = a finished run directory): the fits of its profile.csv, no simulation.
+// Refit (Fit/only_from = a finished run directory): the fits of its spheres.vtu (or, without
+// one, its profile.csv), no simulation.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -35,6 +36,7 @@
 #include "dem/io/particle_output.h"
 #include "dem/io/progress.h"
 #include "dem/io/run_directory.h"
+#include "dem/io/vtk_reader.h"
 #include "dem/scenes/grain_feed.h"
 
 namespace anode {
@@ -80,9 +82,10 @@ void declare(ParameterHandler& prm) {
                "scattered layer around the heap, not the heap; the flank runs from the peak to the "
                "first bin below it.");
   declare_text(prm, "only_from", "",
-               "A finished repose run directory: refit its profile.csv (same Sample, Shapes and "
-               "Random settings as that run, for the grain diameter) without simulating; the "
-               "results go to Output/directory.");
+               "A finished repose run directory: refit it without simulating, from its "
+               "spheres.vtu (any Fit/bin_mm) or, without one, its profile.csv (the run's bins). "
+               "Give the same Sample, Shapes, Random and Funnel settings as that run (grain "
+               "diameter, the funnel cut-off); the results go to Output/directory.");
   prm.leave_subsection();
   declare_grain_scene_controls(prm);
 }
@@ -167,13 +170,21 @@ dem::analysis::HeapProfile read_profile(const std::filesystem::path& run, double
 }
 
 int refit(ParameterHandler& prm, const CommandContext& context, const std::filesystem::path& source,
-          const GrainSample& sample, double bin, double skirt) {
+          const GrainSample& sample, const dem::analysis::HeapProfileSettings& cut, double skirt) {
   namespace fs = std::filesystem;
   const OutputSettings out = read_output(prm, context);
   if (!fs::is_directory(source)) throw dem::InputError("Fit/only_from: '" + source.string() + "' is not a directory");
   if (fs::exists(out.directory) && fs::equivalent(out.directory, source))
     throw dem::InputError("Fit/only_from: the output directory is the run to refit; choose another --out");
-  const dem::analysis::HeapProfile profile = read_profile(source, bin);
+  // The spheres if the run left them, else its profile.
+  const bool from_spheres = fs::exists(source / "spheres.vtu");
+  dem::analysis::HeapProfile profile;
+  if (from_spheres) {
+    const dem::io::VtuPoints spheres = dem::io::read_vtu_points(source / "spheres.vtu", "radius");
+    profile = dem::analysis::heap_profile(spheres.points, spheres.array, cut);
+  } else {
+    profile = read_profile(source, cut.bin);
+  }
   HeapFacts facts;
   facts.grains = double(sample.grains.size());
   facts.friction = sample.materials.pair(0, 0).friction;
@@ -192,11 +203,13 @@ int refit(ParameterHandler& prm, const CommandContext& context, const std::files
   dem::io::RunDirectory dir(out.directory, "repose");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
   dir.record("refit_of", fs::absolute(source).string());
-  dir.record("bin_mm", bin * 1e3);
+  dir.record("bin_mm", cut.bin * 1e3);
+  dir.record("refit_from", from_spheres ? "spheres.vtu" : "profile.csv");
   dir.start_phase("fit");
   const std::string line = write_fit(dir, profile, skirt, facts);
   dir.finish();
-  std::cout << "anode repose (refit of " << source.string() << "): " << line
+  std::cout << "anode repose (refit of " << (source / (from_spheres ? "spheres.vtu" : "profile.csv")).string()
+            << ", bins " << cut.bin * 1e3 << " mm): " << line
             << "\n  output: " << dir.path().string() << '\n';
   return 0;
 }
@@ -229,7 +242,16 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   for (const auto& g : sample.grains) mean_diameter += g.diameter / double(sample.grains.size());
   if (bin <= 0) bin = mean_diameter;
   const double skirt = skirt_grains * mean_diameter;
-  if (!only_from.empty()) return refit(prm, context, only_from, sample, bin, skirt);
+  if (!only_from.empty()) {
+    // The cut of the scene: spheres with their centre above z_out - b are still in the funnel.
+    dem::analysis::HeapProfileSettings cut;
+    cut.sectors = sectors;
+    cut.bin = bin;
+    dem::FeedArea area;
+    area.radius = r_top;
+    cut.max_centre_z = z_out - dem::GrainFeeder(sample.library, sample.grains, area, seed).max_bounding_radius();
+    return refit(prm, context, only_from, sample, cut, skirt);
+  }
   const OutputSettings out = read_output(prm, context);
   if (!(r_top > r_out))
     throw dem::InputError("Funnel/top_diameter_mm must be larger than Funnel/orifice_diameter_mm");

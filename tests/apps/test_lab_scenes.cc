@@ -135,7 +135,7 @@ TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
 // a grain through the outlet would be a grain diameter, > 3 mm, lower); after it slides away
 // the sample drains (none left in the funnel, all spheres between the floor and the outlet).
 // Opened before the feed is done, the run stops with a simulation error (exit code 3). A refit of
-// the finished run (Fit/only_from) reproduces its fits.
+// the finished run (Fit/only_from) reproduces its fits, from spheres.vtu and from profile.csv.
 TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
   const fs::path out = scratch() / "repose_gate";
   fs::remove_all(out);
@@ -180,8 +180,18 @@ TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
   ASSERT_EQ(refit.code, 0) << refit.err;
   auto refitted = csv_row(again / "summary.csv");
   for (const char* column : {"angle_of_repose_deg", "lab_angle_deg", "window_angle_deg", "grains"})
-    EXPECT_NEAR(refitted[column], summary[column], 1e-6) << column;  // profile.csv: 10 digits
+    EXPECT_NEAR(refitted[column], summary[column], 1e-9) << column;  // from spheres.vtu: the same spheres
   EXPECT_FALSE(fs::exists(again / "spheres.vtu"));
+  fs::remove_all(again);
+  // Without spheres.vtu the refit reads profile.csv (10 digits), with the same fits.
+  fs::remove(out / "spheres.vtu");
+  const Result from_profile = anode("repose --quiet --out " + again.string() + reference_option() + scene +
+                                    " --set Fit/only_from=" + out.string());
+  ASSERT_EQ(from_profile.code, 0) << from_profile.err;
+  EXPECT_NE(from_profile.out.find("profile.csv"), std::string::npos) << from_profile.out;
+  refitted = csv_row(again / "summary.csv");
+  for (const char* column : {"angle_of_repose_deg", "lab_angle_deg", "window_angle_deg"})
+    EXPECT_NEAR(refitted[column], summary[column], 1e-6) << column;
   fs::remove_all(again);
   fs::remove_all(out);
   // The gate opening before the sample is fed and settled: refused.

@@ -13,6 +13,8 @@
 #include "dem/io/json_writer.h"
 #include "dem/io/progress.h"
 #include "dem/io/run_directory.h"
+#include "dem/io/vtk_reader.h"
+#include "dem/io/vtk_writer.h"
 
 #include "../scratch_dir.h"
 
@@ -112,6 +114,28 @@ TEST(UnitIo, RunDirectoryRecordsTheRun) {
   for (const char* key : {"\"status\": \"complete\"", "\"seed\": 17", "\"git_revision\"",
                           "\"project_version\"", "\"threads\"", "\"simulate\"", "\"bodies\": 10"})
     EXPECT_NE(s.find(key), std::string::npos) << key << " missing in\n" << s;
+}
+
+// What VtuWriter writes, read_vtu_points reads back bit for bit (points and a point array, also
+// after integer and vector arrays); a missing array or a file that is not a VTU is an InputError.
+TEST(UnitIo, VtuPointsRoundTrip) {
+  std::vector<Vec3> points = {{0.1, -2.5e-3, 7}, {1.0 / 3, 2, -1e-300}, {4, 5, 6}};
+  VtuWriter w(points);
+  w.add_point_integer("id", {3, 1, 2});
+  w.add_point_vector("velocity", {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}});
+  w.add_point_scalar("radius", {1e-3, 2.0 / 7, 3e-3});
+  const auto path = scratch("points.vtu");
+  w.write(path);
+  const VtuPoints back = read_vtu_points(path, "radius");
+  ASSERT_EQ(back.points.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(back.points[i], points[i]) << i;
+  EXPECT_EQ(back.array, (std::vector<double>{1e-3, 2.0 / 7, 3e-3}));
+  EXPECT_EQ(read_vtu_points(path, "velocity", 3).array[5], 6.0);
+  EXPECT_THROW(read_vtu_points(path, "mass"), InputError);
+  EXPECT_THROW(read_vtu_points(path, "id"), InputError);  // Int32, not Float64
+  write_atomically(scratch("not.vtu"), [](std::ostream& out) { out << "<VTKFile/>"; });
+  EXPECT_THROW(read_vtu_points(scratch("not.vtu"), "radius"), InputError);
+  EXPECT_THROW(read_vtu_points(scratch("absent.vtu"), "radius"), InputError);
 }
 
 TEST(UnitIo, DurationFormat) {
