@@ -829,7 +829,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       r.stress = stress_scale * held.mean_stress;
       r.hold_time = held.hold_time;
       r.reached = held.reached;
-      if (!held.reached && root && !context.quiet)
+      if (!held.reached && root)  // a warning, also with --quiet (which silences progress only)
         std::cerr << "study: warning: " << levels_mpa[k] << " MPa not reached within "
                   << hold.max_hold << " s of hold (window mean " << r.stress * 1e-6 << " MPa)\n";
       LevelAnalysis level = analyse_level(sim, analysis, plunger_height(), levels_mpa[k], communicator);

@@ -151,4 +151,25 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
   EXPECT_FALSE(fs::exists(root / "open"));
 }
 
+// --quiet silences progress only: a level that is not reached is still reported. The tolerance
+// (the smallest allowed, 1e-4) is not met within the 20 ms hold, so summary.csv marks the level
+// not reached; stderr then holds the warning, with the window mean that summary.csv records, and
+// nothing else (no per-level or progress lines).
+TEST(UnitStudy, QuietKeepsTheTargetNotReachedWarning) {
+  const anode_test::ScratchDir root("anode_study_quiet");
+  const Result run = anode("study --quiet --out " + (root / "run").string() + small_bed(1) +
+                           " --set Compression/stress_tolerance=0.0001");
+  ASSERT_EQ(run.code, 0) << run.err;
+  const auto rows = csv_rows(root / "run" / "summary.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  ASSERT_EQ(rows[0].at("target_reached"), 0);
+  const std::string warning = "study: warning: 3 MPa not reached within 0.02 s of hold (window mean ";
+  const std::size_t at = run.err.find(warning);
+  ASSERT_NE(at, std::string::npos) << run.err;
+  EXPECT_NEAR(std::atof(run.err.c_str() + at + warning.size()) / rows[0].at("stress_MPa"), 1, 1e-5) << run.err;
+  std::stringstream lines(run.err);
+  for (std::string line; std::getline(lines, line);)
+    EXPECT_EQ(line.rfind("study: warning: ", 0), 0u) << "not a warning: " << line;
+}
+
 }  // namespace
