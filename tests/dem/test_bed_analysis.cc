@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../scratch_dir.h"
 #include "dem/analysis/bed.h"
 #include "dem/analysis/heap_profile.h"
 #include "dem/particles/clump_shapes.h"
@@ -247,9 +248,8 @@ TEST(UnitBedAnalysis, ReportFilesAndBadClassLabels) {
   as.n_layers = 3;
   const auto report = analysis::analyse_bed(sim, region, cls, {"coarse"}, as);
   EXPECT_NEAR(report.bulk_density / 1500, pi / 6, 1e-4);  // lattice spacing d - 1e-8
-  const auto dir = std::filesystem::temp_directory_path() / "anode_bed_report_test";
-  std::filesystem::create_directories(dir);
-  const auto files = analysis::write_bed_report(report, sim, cls, dir);
+  const anode_test::ScratchDir dir("anode_bed_report_test");  // removed at the end, also after a failure
+  const auto files = analysis::write_bed_report(report, sim, cls, dir.path());
   ASSERT_EQ(files.size(), 4u);
   for (const auto& f : files) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   std::ifstream layers(dir / "bed_layers.csv");
@@ -258,7 +258,6 @@ TEST(UnitBedAnalysis, ReportFilesAndBadClassLabels) {
   while (std::getline(layers, line))
     if (!line.empty() && line[0] != '#') ++rows;
   EXPECT_EQ(rows, 4);  // header + 3 layers
-  std::filesystem::remove_all(dir);
   cls[3] = 2;
   EXPECT_THROW(analysis::contact_statistics(sim.system(), sim.contacts(), cls, 1, 1.0), InputError);
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../scratch_dir.h"
 #include "dem/core/error.h"
 #include "dem/particles/recipe.h"
 
@@ -21,8 +22,8 @@ fs::path reference_directory() {
   return ANODE_REFERENCE_DIR;
 }
 
-fs::path write_temp(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / ("anode_test_recipe_" + name);
+fs::path write_file(const anode_test::ScratchDir& dir, const std::string& name, const std::string& text) {
+  const fs::path p = dir / name;
   std::ofstream(p) << text;
   return p;
 }
@@ -190,6 +191,8 @@ TEST(UnitRecipe, SieveFractionsFromMeshNumbers) {
 }
 
 TEST(UnitRecipe, BadRecipeFilesNameFileLineAndColumn) {
+  const anode_test::ScratchDir dir("anode_test_recipe");  // removed at the end, also after a failure
+  const auto write_temp = [&](const std::string& name, const std::string& text) { return write_file(dir, name, text); };
   const std::string header = "# comment\nrecipe,w_4_8,w_8_14,vbd_g_cm3\n";
   const auto bad_number = write_temp("bad_number.csv", header + "A,60,40,\nB,50,abc,\n");
   std::string msg = error_of([&] { read_recipes(bad_number); });
@@ -226,9 +229,6 @@ TEST(UnitRecipe, BadRecipeFilesNameFileLineAndColumn) {
                               "fraction_mesh,d_lo_mm,d_hi_mm,percent\n-4+6,1,2,50\n-4+6,2,3,40\n");
   msg = error_of([&] { read_within_fraction_distributions(psd); });
   EXPECT_NE(msg.find("sum to 90"), std::string::npos) << msg;
-
-  for (const auto& p : {bad_number, bad_sum, negative, cells, column, fractions, psd})
-    fs::remove(p);
 }
 
 TEST(UnitRecipe, FractionWithoutDensityOrUnknownIsAnInputError) {

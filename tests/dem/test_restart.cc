@@ -9,6 +9,7 @@
 #include <omp.h>
 #endif
 
+#include "../scratch_dir.h"
 #include "dem/io/checkpoint.h"
 #include "dem/particles/clump_shapes.h"
 #include "dem/particles/insertion.h"
@@ -86,8 +87,8 @@ void restart_is_bit_identical(bool clumps, std::size_t spheres = 300) {
   Bed straight(clumps, spheres);
   straight.sim->run(n);
 
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("anode_restart_" + std::to_string(clumps) + ".h5");
+  const anode_test::ScratchDir dir("anode_restart");  // removed at the end, also after a failure
+  const auto path = dir / ("restart_" + std::to_string(clumps) + ".h5");
   {
     Bed first(clumps, spheres);
     first.sim->run(half);
@@ -99,7 +100,6 @@ void restart_is_bit_identical(bool clumps, std::size_t spheres = 300) {
   resumed.sim->run(n - half);
   expect_identical(*straight.scene.system, *resumed.scene.system);
   EXPECT_EQ(straight.sim->walls()[0].force, resumed.sim->walls()[0].force);
-  std::filesystem::remove(path);
 }
 
 TEST(VerificationRestart, SpheresContinueBitIdentically) { restart_is_bit_identical(false); }
@@ -156,12 +156,12 @@ TEST(VerificationDeterminism, ThreadCountChangesOnlyRoundOff) {
 TEST(UnitCheckpoint, RejectsAnotherScene) {
   Bed a(false);
   a.sim->run(10);
-  const auto path = std::filesystem::temp_directory_path() / "anode_other_scene.h5";
+  const anode_test::ScratchDir dir("anode_other_scene");
+  const auto path = dir / "other_scene.h5";
   io::save_checkpoint(*a.sim, path);
   Bed b(false);
   b.sim->walls().pop_back();
   EXPECT_THROW(io::load_checkpoint(*b.sim, path), InputError);
-  std::filesystem::remove(path);
 }
 
 }  // namespace

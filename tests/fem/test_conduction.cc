@@ -7,12 +7,15 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <system_error>
 
 #include <gtest/gtest.h>
 
@@ -112,15 +115,27 @@ TEST(VerificationConduction, AdaptiveCyclesKeepTheSeriesResult) {
     EXPECT_LT(relative_error(r.effective_conductivity, 20.0 / 11.0), 1e-8) << "cycle " << r.cycle;
     EXPECT_LT(relative_error(r.current_ground, r.current), 1e-8) << "cycle " << r.cycle;
   }
-  const auto directory = std::filesystem::temp_directory_path() / "anode_fem_tests_output";
+  // One directory for all ranks (named by rank 0's process id), removed by rank 0 when the test
+  // ends, also after a failure (an exception from write_output).
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  long pid = long(::getpid());
+  MPI_Bcast(&pid, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+  struct RemovedByRoot {
+    std::filesystem::path path;
+    bool root;
+    ~RemovedByRoot() {
+      std::error_code ec;
+      if (root) std::filesystem::remove_all(path, ec);
+    }
+  } const scratch{std::filesystem::temp_directory_path() / ("anode_fem_tests_output_" + std::to_string(pid)), root};
+  const std::filesystem::path& directory = scratch.path;
   std::filesystem::create_directories(directory);
   const std::string record = solver.write_output(directory.string(), "conduction", 7);
   EXPECT_EQ(record, "conduction_007.pvtu");
   MPI_Barrier(MPI_COMM_WORLD);  // rank 0 writes the record; every rank writes its .vtu
-  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
+  if (root) {
     EXPECT_TRUE(std::filesystem::exists(directory / record));
     EXPECT_TRUE(std::filesystem::exists(directory / "conduction_007.0.vtu"));
-    std::filesystem::remove_all(directory);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../scratch_dir.h"
 #include "dem/core/error.h"
 #include "dem/geometry/clump_fit.h"
 #include "dem/geometry/grain_shapes.h"
@@ -19,12 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("anode_test_geometry_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 // Exact surface area of a prolate spheroid with equatorial radius a < polar radius c.
 real prolate_area(real a, real c) {
@@ -33,7 +28,8 @@ real prolate_area(real a, real c) {
 }
 
 TEST(VerificationMesh, CubeThroughBinaryStlHasExactVolumeAreaAndSphericity) {
-  const fs::path dir = temp_dir("cube");
+  const anode_test::ScratchDir dir_scratch("anode_test_geometry_cube");  // removed also after a failure
+  const fs::path& dir = dir_scratch.path();
   write_binary_stl(make_box(Vec3(2, 2, 2)), dir / "cube.stl");
   const TriangleMesh cube = read_mesh(dir / "cube.stl", 0.5);  // scaled to a unit cube
   EXPECT_TRUE(cube.is_closed());
@@ -44,7 +40,6 @@ TEST(VerificationMesh, CubeThroughBinaryStlHasExactVolumeAreaAndSphericity) {
   EXPECT_NEAR(cube.sphericity(), std::cbrt(pi) * std::pow(6.0, 2.0 / 3.0) / 6, 1e-6);
   EXPECT_NEAR(cube.sphericity(), 0.806, 5e-4);
   EXPECT_TRUE((cube.centroid() - Vec3(0.5, 0.5, 0.5)).norm() < 1e-6);
-  fs::remove_all(dir);
 }
 
 TEST(VerificationMesh, SubdividedSphereConvergesToSphereAtSecondOrder) {
@@ -63,7 +58,8 @@ TEST(VerificationMesh, SubdividedSphereConvergesToSphereAtSecondOrder) {
 
 TEST(VerificationMesh, ProlateSpheroidMatchesClosedFormVolumeAndSphericity) {
   const real a = 1, c = 2;
-  const fs::path dir = temp_dir("spheroid");
+  const anode_test::ScratchDir dir_scratch("anode_test_geometry_spheroid");  // removed also after a failure
+  const fs::path& dir = dir_scratch.path();
   write_binary_stl(make_ellipsoid(Vec3(a, a, c), 5), dir / "spheroid.stl");
   const TriangleMesh m = read_mesh(dir / "spheroid.stl");
   ASSERT_TRUE(m.is_closed());
@@ -71,19 +67,18 @@ TEST(VerificationMesh, ProlateSpheroidMatchesClosedFormVolumeAndSphericity) {
   EXPECT_NEAR(m.volume() / volume, 1, 2e-3);
   EXPECT_NEAR(m.area() / area, 1, 2e-3);
   EXPECT_NEAR(m.sphericity(), wadell_sphericity(volume, area), 1e-3);
-  fs::remove_all(dir);
 }
 
 TEST(UnitMesh, UnreadableAndOpenMeshesAreInputErrors) {
   EXPECT_THROW(read_mesh("/nonexistent/grain.stl"), InputError);
-  const fs::path dir = temp_dir("bad");
+  const anode_test::ScratchDir dir_scratch("anode_test_geometry_bad");  // removed also after a failure
+  const fs::path& dir = dir_scratch.path();
   std::ofstream(dir / "junk.stl") << "this is not an STL file";
   EXPECT_THROW(read_mesh(dir / "junk.stl"), InputError);
   TriangleMesh open = make_box(Vec3(1, 1, 1));
   open.triangles.pop_back();
   EXPECT_FALSE(open.is_closed());
   EXPECT_THROW(fit_clump(open, {}), InputError);
-  fs::remove_all(dir);
 }
 
 TEST(VerificationClump, UnionAreaOfTwoOverlappingSpheresMatchesClosedForm) {
@@ -177,7 +172,8 @@ TEST(VerificationGrains, ClumpOfAGrainTracksItsSphericityAndLoadsBack) {
   EXPECT_NEAR(f.record.clump_sphericity, f.record.mesh_sphericity, 0.08);
 
   // Library round trip: write clumps.csv / shapes.csv, read back, same mass properties.
-  const fs::path dir = temp_dir("library");
+  const anode_test::ScratchDir dir_scratch("anode_test_geometry_library");  // removed also after a failure
+  const fs::path& dir = dir_scratch.path();
   ClumpLibrary lib;
   lib.shapes.push_back(f.record);
   write_clump_library(lib, dir);
@@ -197,7 +193,8 @@ TEST(VerificationGrains, ClumpOfAGrainTracksItsSphericityAndLoadsBack) {
   EXPECT_NEAR(again.shapes[0].shape.volume / f.record.shape.volume, 1, 0.01);
 
   // A directory of STL files converts on load.
-  const fs::path stl = temp_dir("stl_library");
+  const anode_test::ScratchDir stl_scratch("anode_test_geometry_stl_library");  // removed also after a failure
+  const fs::path& stl = stl_scratch.path();
   TriangleMesh mm = g.mesh;
   mm.scale(3);  // 3 mm grain
   write_binary_stl(mm, stl / "a.stl");
@@ -217,8 +214,6 @@ TEST(VerificationGrains, ClumpOfAGrainTracksItsSphericityAndLoadsBack) {
     EXPECT_NE(std::string(e.what()).find("clumps.csv:2: column 7 (radius_m)"), std::string::npos)
         << e.what();
   }
-  fs::remove_all(dir);
-  fs::remove_all(stl);
 }
 
 }  // namespace
