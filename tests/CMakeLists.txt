@@ -64,6 +64,7 @@ anode_test_executable(apps_tests RUNS_ANODE
     apps/test_loop_cli.cc
     apps/test_voids_cli.cc
     apps/test_study_cli.cc
+    apps/test_vbd_predict_cli.cc
   LIBRARIES dem models VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
 target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
 # test_study_cli: the HDF5 C API, to make a state.h5 as written before the study stored its cell.

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
 #include <sstream>
 
 #include "common/command.h"
@@ -46,7 +47,15 @@ void declare(ParameterHandler& prm) {
   declare_output_directory(prm, "runs/vbd-predict", "Run directory (run.json, inputs.csv, all rows).");
   prm.enter_subsection("Output");
   declare_text(prm, "predictions", "predictions/vbd_recipes.csv",
-               "The prediction file (recipe,vbd_g_cm3,vbd_std_g_cm3,method); refused if it exists.");
+               "The prediction file (recipe,vbd_g_cm3,vbd_std_g_cm3,method); refused if it exists, "
+               "unless append is set.");
+  declare_text(prm, "method_suffix", "",
+               "Appended to the method names (dem_cpm<suffix>, cpm<suffix>): a later model, e.g. "
+               "DEM runs with other settings, gets methods of its own.");
+  declare_bool(prm, "append", false,
+               "Add the rows to an existing prediction file instead of creating it. The existing "
+               "bytes are kept as they are; refused if the file is missing, has another header, or "
+               "already holds a row of one of the new method names.");
   prm.leave_subsection();
   prm.enter_subsection("Input");
   declare_text(prm, "runs", "", "Comma-separated `anode vbd` run directories of the reference fraction.");
@@ -78,7 +87,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const std::filesystem::path out_dir = read_output_directory(prm, context);
   prm.enter_subsection("Output");
   const std::filesystem::path prediction_file = prm.get("predictions");
+  const std::string suffix = prm.get("method_suffix");
+  const bool append = prm.get_bool("append");
   prm.leave_subsection();
+  const std::string method_dem_cpm = "dem_cpm" + suffix, method_cpm = "cpm" + suffix;
   prm.enter_subsection("Input");
   const std::vector<std::string> run_dirs = split_list(prm.get("runs"));
   const std::string fraction = prm.get("fraction");
@@ -95,9 +107,30 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // --- Read and validate everything before anything is written.
   if (run_dirs.size() < 3)
     throw dem::InputError(dem::cat("Input/runs: ", run_dirs.size(), " run directories; the protocol needs at least 3"));
-  if (!prediction_file.empty() && std::filesystem::exists(prediction_file))
+  const std::string header = "recipe,vbd_g_cm3,vbd_std_g_cm3,method";
+  std::string existing;  // the prediction file's bytes when appending
+  if (!prediction_file.empty() && !append && std::filesystem::exists(prediction_file))
     throw dem::InputError(dem::cat("Output/predictions: ", prediction_file.string(),
-                                   " exists; a prediction file is written once and never replaced"));
+                                   " exists; a prediction file is written once and never replaced "
+                                   "(a new model adds rows: Output/append = true with a new method_suffix)"));
+  if (append) {
+    if (prediction_file.empty() || !std::filesystem::exists(prediction_file))
+      throw dem::InputError(dem::cat("Output/append: the prediction file '", prediction_file.string(),
+                                     "' does not exist"));
+    const dem::io::CsvFile f(prediction_file);
+    const std::vector<std::string> expected = {"recipe", "vbd_g_cm3", "vbd_std_g_cm3", "method"};
+    if (f.header() != expected)
+      throw dem::InputError(dem::cat(prediction_file.string(), ": expected the header '", header, "'"));
+    const std::size_t m = f.column("method");
+    for (std::size_t k = 0; k < f.n_rows(); ++k)
+      if (f.text(k, m) == method_dem_cpm || f.text(k, m) == method_cpm)
+        throw dem::InputError(dem::cat(f.where(k, m), "method '", f.text(k, m),
+                                       "' is already predicted; its rows are never replaced (choose "
+                                       "another Output/method_suffix)"));
+    std::ifstream in(prediction_file, std::ios::binary);
+    existing.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!existing.empty() && existing.back() != '\n') existing += '\n';
+  }
   const dem::GrainCatalogue catalogue = dem::read_grain_catalogue(ref);
   const dem::SizeFraction& ref_fraction = catalogue.fraction(fraction);
   const double d_ref = std::sqrt(ref_fraction.d_min * ref_fraction.d_max);
@@ -147,7 +180,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   };
   std::vector<Row> rows;
   for (const auto& c : classes) {
-    Row a{c.name, "dem_cpm", {}, {}}, b{c.name, "cpm", {}, {}};
+    Row a{c.name, method_dem_cpm, {}, {}}, b{c.name, method_cpm, {}, {}};
     for (std::size_t k = 0; k < runs.size(); ++k) {
       a.per_run.push_back(1e-3 * models::predict_vbd_dem_cpm(c, inputs.unbounded_density[k], inputs.wall_ratio[k],
                                                              inputs.end_deficit, d_ref, settings));
@@ -197,7 +230,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (!prediction_file.empty()) {
     if (prediction_file.has_parent_path()) std::filesystem::create_directories(prediction_file.parent_path());
     dem::io::write_atomically(prediction_file, [&](std::ostream& o) {
-      o << "recipe,vbd_g_cm3,vbd_std_g_cm3,method\n" << std::fixed << std::setprecision(4);
+      if (append)
+        o << existing;
+      else
+        o << header << '\n';
+      o << std::fixed << std::setprecision(4);
       for (const auto& r : rows)
         if (r.recipe != "S5") o << r.recipe << ',' << r.vbd.mean << ',' << r.vbd.sd << ',' << r.method << '\n';
     });
