@@ -26,7 +26,8 @@ common=(--set Sample/fraction=-4+8
 [[ -n $LOCAL_DAMPING ]] && common+=(--set Time/local_damping="$LOCAL_DAMPING")
 append=()
 [[ -n $METHOD_SUFFIX ]] && append=(--set Output/append=true --set Output/method_suffix="$METHOD_SUFFIX")
-run_one() {  # mass seed
+run_one() {  # mass seed; a finished run (summary.csv present) is kept, not run again
+  [[ -f $ROOT/m$1_s$2/summary.csv ]] && { echo "predict_vbd_recipes.sh: $ROOT/m$1_s$2 is done, kept"; return 0; }
   OMP_NUM_THREADS=1 nice -n 5 "$ANODE" vbd --quiet --out "$ROOT/m$1_s$2" "${common[@]}" \
     --set Sample/sample_mass_g="$1" --set Random/seed="$2"
 }
