@@ -148,21 +148,27 @@ TEST(VerificationChungOoi, Test3RestitutionHertz) {
     }
 }
 
+// Two equal linear-contact balls (R = 1 mm, 1500 kg/m^3, contact k = 1e4 N/m) approaching each
+// other head-on along x at +-v, just apart.
+void add_head_on_pair(test::Scene& scene, real restitution, real R, real v) {
+  Material m;
+  m.name = "ball";
+  m.density = 1500;
+  m.normal_stiffness = 2e4;  // two bodies in series: contact k = 1e4 N/m
+  m.tangential_stiffness = 2e4;
+  m.restitution = restitution;
+  scene.materials.add(m);
+  scene.finalize();
+  scene.system->add_sphere(Vec3(-R - 1e-7, 0, 0), R, 0, Vec3(v, 0, 0));
+  scene.system->add_sphere(Vec3(R + 1e-7, 0, 0), R, 0, Vec3(-v, 0, 0));
+}
+
 // Linear spring-dashpot: restitution is exact and the contact lasts pi / omega_d.
 TEST(VerificationLinearContact, RestitutionAndDurationTwoSpheres) {
   for (const real e : {0.3, 0.5, 0.9}) {
     test::Scene scene;
-    Material m;
-    m.name = "ball";
-    m.density = 1500;
-    m.normal_stiffness = 2e4;  // two bodies in series: contact k = 1e4 N/m
-    m.tangential_stiffness = 2e4;
-    m.restitution = e;
-    scene.materials.add(m);
-    scene.finalize();
     const real R = 1e-3, v = 0.5;
-    scene.system->add_sphere(Vec3(-R - 1e-7, 0, 0), R, 0, Vec3(v, 0, 0));
-    scene.system->add_sphere(Vec3(R + 1e-7, 0, 0), R, 0, Vec3(-v, 0, 0));
+    add_head_on_pair(scene, e, R, v);
     const real mass = 1500 * sphere_volume(R), m_star = mass / 2, k = 1e4;
     const real zeta = -std::log(e) / std::sqrt(pi * pi + std::log(e) * std::log(e));
     const real omega0 = std::sqrt(k / m_star);
@@ -183,17 +189,8 @@ TEST(VerificationLinearContact, RestitutionAndDurationTwoSpheres) {
 TEST(VerificationLocalDamping, LinearCollisionRestitutionAndDuration) {
   for (const real alpha : {0.2, 0.5, 0.7}) {
     test::Scene scene;
-    Material m;
-    m.name = "ball";
-    m.density = 1500;
-    m.normal_stiffness = 2e4;  // contact k = 1e4 N/m
-    m.tangential_stiffness = 2e4;
-    m.restitution = 1.0;  // no dashpot: local damping is the only dissipation
-    scene.materials.add(m);
-    scene.finalize();
     const real R = 1e-3, v = 0.5;
-    scene.system->add_sphere(Vec3(-R - 1e-7, 0, 0), R, 0, Vec3(v, 0, 0));
-    scene.system->add_sphere(Vec3(R + 1e-7, 0, 0), R, 0, Vec3(-v, 0, 0));
+    add_head_on_pair(scene, 1.0, R, v);  // no dashpot: local damping is the only dissipation
     const real m_star = 0.5 * 1500 * sphere_volume(R), k = 1e4;
     const real tc = 0.5 * pi * std::sqrt(m_star / k) * (1 / std::sqrt(1 + alpha) + 1 / std::sqrt(1 - alpha));
     SimulationSettings s;
