@@ -50,6 +50,14 @@ std::map<std::string, double> csv_row(const fs::path& p) {
   return out;
 }
 
+// A VTK unstructured grid read back from a .vtu file (kept alive by the returned reader).
+vtkSmartPointer<vtkXMLUnstructuredGridReader> read_vtu(const fs::path& p) {
+  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+  reader->SetFileName(p.c_str());
+  reader->Update();
+  return reader;
+}
+
 std::string reference_option() {
   const char* env = std::getenv("ANODE_REFERENCE_DIR");
   return std::string(" --set Sample/reference_directory=") + (env ? env : ANODE_REFERENCE_DIR);
@@ -84,9 +92,7 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
         << plane;
   EXPECT_GT(summary["interparticle_porosity"], 0.2);  // a poured bed of grains, not a solid
   EXPECT_LT(summary["interparticle_porosity"], 0.9);
-  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-  reader->SetFileName((out / "bed.vtu").c_str());
-  reader->Update();
+  const auto reader = read_vtu(out / "bed.vtu");
   vtkUnstructuredGrid* grid = reader->GetOutput();
   EXPECT_EQ(grid->GetNumberOfPoints(), vtkIdType(summary["spheres"]));
   for (const char* name : {"class", "body_coordination", "layer_solid_fraction", "wall_contacts"})
@@ -116,9 +122,7 @@ TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
   EXPECT_GE(population, 3);
   EXPECT_EQ(int(summary["grains"]), population);  // every grain of the sample was fed
   EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
-  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-  reader->SetFileName((out / "spheres.vtu").c_str());
-  reader->Update();
+  const auto reader = read_vtu(out / "spheres.vtu");
   vtkUnstructuredGrid* grid = reader->GetOutput();
   ASSERT_GT(grid->GetNumberOfPoints(), 0);
   for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k) {
@@ -163,9 +167,7 @@ TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
   auto summary = csv_row(out / "summary.csv");
   EXPECT_GE(summary["grains"], 20);
   EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
-  auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-  reader->SetFileName((out / "spheres.vtu").c_str());
-  reader->Update();
+  const auto reader = read_vtu(out / "spheres.vtu");
   vtkUnstructuredGrid* grid = reader->GetOutput();
   ASSERT_GE(grid->GetNumberOfPoints(), vtkIdType(summary["grains"]));
   for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k) {
