@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "scene_helpers.h"
 #include "dem/scenes/container.h"
@@ -199,8 +200,10 @@ TEST(VerificationLocalDamping, LinearCollisionRestitutionAndDuration) {
     s.local_damping = alpha;
     Simulation sim(*scene.system, {}, s);
     const ImpactResult r = run_impact(sim, 10 * tc);
-    EXPECT_NEAR(-r.velocity_after.x() / v, std::sqrt((1 - alpha) / (1 + alpha)), 2e-3) << alpha;
-    EXPECT_NEAR(r.contact_time / tc, 1, 0.005) << alpha;
+    std::cout << "local damping alpha " << alpha << ": e = " << -r.velocity_after.x() / v << " (analytic "
+              << std::sqrt((1 - alpha) / (1 + alpha)) << "), contact time / analytic " << r.contact_time / tc << '\n';
+    EXPECT_NEAR(-r.velocity_after.x() / v, std::sqrt((1 - alpha) / (1 + alpha)), 1e-4) << alpha;
+    EXPECT_NEAR(r.contact_time / tc, 1, 1e-3) << alpha;
   }
   test::Scene scene;
   scene.materials.add(Material{});

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 
 #include "dem/integrate/rigid_rotation.h"
 #include "dem/particles/clump_shapes.h"
@@ -174,11 +175,14 @@ TEST(VerificationLocalDamping, ThrownBodiesRiseAtOnePlusAlphaGAndFallAtOneMinusA
     h_max_sphere = std::max(h_max_sphere, scene.system->spheres.position[0].z());
     h_max_clump = std::max(h_max_clump, scene.system->clumps.position[0].z());
   }
-  EXPECT_NEAR(h_max_sphere / h_apex, 1, 1e-3);
-  EXPECT_NEAR(h_max_clump / h_apex, 1, 1e-3);
+  EXPECT_NEAR(h_max_sphere / h_apex, 1, 1e-4);
+  EXPECT_NEAR(h_max_clump / h_apex, 1, 1e-4);
   const real v_fall = -(1 - alpha) * g * (sim.time() - t_apex);
-  EXPECT_NEAR(scene.system->spheres.velocity[0].z() / v_fall, 1, 5e-3);
-  EXPECT_NEAR(scene.system->clumps.velocity[0].z() / v_fall, 1, 5e-3);
+  std::cout << "local damping alpha " << alpha << ": apex / analytic " << h_max_sphere / h_apex << " (sphere), "
+            << h_max_clump / h_apex << " (clump); fall velocity / analytic "
+            << scene.system->spheres.velocity[0].z() / v_fall << '\n';
+  EXPECT_NEAR(scene.system->spheres.velocity[0].z() / v_fall, 1, 5e-4);
+  EXPECT_NEAR(scene.system->clumps.velocity[0].z() / v_fall, 1, 5e-4);
   EXPECT_LT((scene.system->clumps.angular_momentum[0] - l0).norm(), 1e-12 * l0.norm());
 }
 
