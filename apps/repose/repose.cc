@@ -242,16 +242,17 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   for (const auto& g : sample.grains) mean_diameter += g.diameter / double(sample.grains.size());
   if (bin <= 0) bin = mean_diameter;
   const double skirt = skirt_grains * mean_diameter;
-  if (!only_from.empty()) {
-    // The cut of the scene: spheres with their centre above z_out - b are still in the funnel.
-    dem::analysis::HeapProfileSettings cut;
-    cut.sectors = sectors;
-    cut.bin = bin;
-    dem::FeedArea area;
-    area.radius = r_top;
-    cut.max_centre_z = z_out - dem::GrainFeeder(sample.library, sample.grains, area, seed).max_bounding_radius();
-    return refit(prm, context, only_from, sample, cut, skirt);
-  }
+  // The heap surface of the scene and of a refit: spheres with their centre above z_out - b (b the
+  // largest bounding radius) are still in the funnel.
+  dem::FeedArea area;
+  area.radius = r_top;
+  dem::GrainFeeder feeder(sample.library, sample.grains, area, seed);
+  const double b = feeder.max_bounding_radius();
+  dem::analysis::HeapProfileSettings cut;
+  cut.sectors = sectors;
+  cut.bin = bin;
+  cut.max_centre_z = z_out - b;
+  if (!only_from.empty()) return refit(prm, context, only_from, sample, cut, skirt);
   const OutputSettings out = read_output(prm, context);
   if (!(r_top > r_out))
     throw dem::InputError("Funnel/top_diameter_mm must be larger than Funnel/orifice_diameter_mm");
@@ -272,11 +273,6 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                      sample.wall_material);
   const bool gated = gate_open > 0;
   const double z_top = apex.z() + a_top;
-  // Layers go in at the top of the funnel, inside its top radius.
-  dem::FeedArea area;
-  area.radius = r_top;
-  dem::GrainFeeder feeder(sample.library, sample.grains, area, seed);
-  const double b = feeder.max_bounding_radius();
   // Layers: the inscribed radius of the cone at the insertion height must hold the layer sites.
   // Rain: the slot is a cylinder 1 mm above the funnel top, 1 mm inside its rim, so every grain
   // falls into the funnel.
@@ -418,11 +414,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   double still_in_funnel = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.position[i].z() > z_out) still_in_funnel += 1;
-  dem::analysis::HeapProfileSettings hs;
-  hs.sectors = sectors;
-  hs.bin = bin;
-  hs.max_centre_z = z_out - b;
-  const auto profile = dem::analysis::heap_profile(s.position, s.radius, hs);
+  const auto profile = dem::analysis::heap_profile(s.position, s.radius, cut);
   dir.start_phase("output");
   HeapFacts facts{double(system.n_clumps()), sample.materials.pair(0, 0).friction, still_in_funnel,
                   system.kinetic_energy()};
