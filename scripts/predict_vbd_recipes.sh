@@ -10,12 +10,15 @@
 # Time/local_damping of the three runs, METHOD_SUFFIX names the new methods (dem_cpm<suffix>,
 # cpm<suffix>) and makes vbd-predict append to the existing prediction file, e.g.
 #   LOCAL_DAMPING=0.7 METHOD_SUFFIX=_ld07 ROOT=runs/vbd-predict-ld07 scripts/predict_vbd_recipes.sh
+# ROLLING_FRICTION switches the rolling torque on (Contact/rolling_resistance) with that mu_r for
+# particle-particle and particle-wall contacts alike.
 set -euo pipefail
 ANODE=${ANODE:-build/apps/anode}
 ROOT=${ROOT:-runs/vbd-predict}
 PREDICTIONS=${PREDICTIONS:-predictions/vbd_recipes.csv}
 LOCAL_DAMPING=${LOCAL_DAMPING:-}
 METHOD_SUFFIX=${METHOD_SUFFIX:-}
+ROLLING_FRICTION=${ROLLING_FRICTION:-}
 CONCURRENT=${CONCURRENT:-0}  # 1: the three single-thread runs at the same time (same numbers)
 start=$(date +%s)
 common=(--set Sample/fraction=-4+8
@@ -24,6 +27,9 @@ common=(--set Sample/fraction=-4+8
         --set Vibration/duration_s=1
         --set "Particle material/friction=0.27" --set "Wall material/friction=0.45")
 [[ -n $LOCAL_DAMPING ]] && common+=(--set Time/local_damping="$LOCAL_DAMPING")
+[[ -n $ROLLING_FRICTION ]] && common+=(--set Contact/rolling_resistance=true
+  --set "Particle material/rolling_friction=$ROLLING_FRICTION"
+  --set "Wall material/rolling_friction=$ROLLING_FRICTION")
 append=()
 [[ -n $METHOD_SUFFIX ]] && append=(--set Output/append=true --set Output/method_suffix="$METHOD_SUFFIX")
 run_one() {  # mass seed; a finished run (summary.csv present) is kept, not run again
