@@ -1,8 +1,10 @@
 // Verification of the time integration: rigid-body rotation, conservation laws, friction on an
-// incline, and the static balance of a settled column.
+// incline, the static balance of a settled column, and rolling resistance (roll-out, slope,
+// sphere-sphere, at-rest chatter).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 
 #include "dem/integrate/rigid_rotation.h"
@@ -255,6 +257,302 @@ TEST(VerificationStatics, SettledColumnBasePressureEqualsWeight) {
   const Wall& floor = sim.walls()[find_wall(sim.walls(), "floor")];
   const real base_pressure = -floor.force.z() / (side * side);
   EXPECT_NEAR(base_pressure / (weight / (side * side)), 1, 0.01);
+}
+
+
+// ---- Rolling resistance: the "type A" constant torque of rolling_model.h ----------------------
+// M_r = -mu_r R* |F_n,el| w_perp / |w_perp| (Ai et al. 2011), R* = R for a sphere on a wall and
+// R1 R2 / (R1 + R2) for two spheres. A body rolling without slip on a plane (the contact point at
+// the arm a = R - delta below the centre, the normal force N) obeys m dv/dt = F_t and
+// I dw/dt = -a F_t - mu_r R N with v = w a, so it decelerates at
+//   A = mu_r N R a / (I + m a^2)   (= (5/7) mu_r g for a solid sphere with a = R),
+// and on a slope at theta it accelerates at g (a sin(theta) - mu_r R cos(theta)) m a / (I + m a^2)
+// if tan(theta) > mu_r R / a, else it is held (the torque about the contact point
+// m g sin(theta) a is below mu_r R m g cos(theta)).
+
+Material rolling_material(real rolling_friction) {
+  Material m = linear_material(0.5, 1.0);  // mu = 1: rolls without slip in every case below
+  m.normal_stiffness = 2e5;                // pair (grain-grain and grain-wall) k = 1e5 N/m
+  m.tangential_stiffness = 2e5;
+  m.rolling_friction = rolling_friction;
+  return m;
+}
+constexpr real rolling_pair_stiffness = 1e5;  // series rule of two 2e5 bodies
+
+/// A scene on the floor z = 0 (one wall of the grain material) with rolling resistance on.
+struct RollingBed {
+  test::Scene scene;
+  std::unique_ptr<Simulation> sim;
+  void start(real theta, real dt) {
+    SimulationSettings s;
+    s.gravity = 9.81 * Vec3(std::sin(theta), 0, -std::cos(theta));
+    s.time_step = dt;
+    s.contact.rolling = true;
+    std::vector<Wall> walls;
+    walls.emplace_back("floor", PlaneGeometry{Vec3::Zero(), Vec3::UnitZ()}, 0);
+    sim = std::make_unique<Simulation>(*scene.system, std::move(walls), s);
+    sim->setup();
+  }
+};
+
+/// One sphere of radius R resting on the floor at its equilibrium overlap under gravity tilted
+/// by theta (about y), moving at v0 along x and rolling without slip (w_y = v0 / a).
+std::unique_ptr<RollingBed> rolling_sphere(real radius, real rolling_friction, real theta, real v0, real dt,
+                                           real* arm) {
+  auto bed = std::make_unique<RollingBed>();
+  bed->scene.materials.add(rolling_material(rolling_friction));
+  bed->scene.finalize();
+  const real mass = 1500 * four_thirds * pi * radius * radius * radius;
+  const real delta = mass * 9.81 * std::cos(theta) / rolling_pair_stiffness;
+  *arm = radius - delta;
+  bed->scene.system->add_sphere(Vec3(0, 0, radius - delta), radius, 0, Vec3(v0, 0, 0),
+                                Vec3(0, v0 / *arm, 0));
+  EXPECT_NEAR(bed->scene.system->spheres.body_mass[0] / mass, 1, 1e-12);
+  bed->start(theta, dt);
+  return bed;
+}
+
+/// What a roll-out to rest measured: when the speed first reached zero (interpolated between
+/// steps), how far it went, the velocity at the first step at or after t_half (and that time),
+/// and the worst slip |v - w a| from t_settle (after the tangential spring has taken up the
+/// rolling friction force: an elastic transient of ~1 ms) until v < v0 / 100 (at the stop the
+/// torque flips sign with w: that chatter is the at-rest test's subject).
+struct RollOut {
+  real stop_time = -1, distance = 0, velocity_at_half = 0, half_time = 0, worst_slip = 0;
+};
+
+template <class Velocity, class Spin, class Position>
+RollOut roll_out(Simulation& sim, real t_settle, real t_half, real t_end, real arm, Velocity v, Spin w,
+                 Position x) {
+  RollOut out;
+  const real x0 = x();
+  const real v_start = v();
+  real v_prev = v_start, t_prev = sim.time();
+  bool half_seen = false;
+  while (sim.time() < t_end) {
+    sim.step();
+    const real vn = v();
+    if (out.stop_time < 0) {
+      if (sim.time() >= t_settle && vn > 0.01 * v_start)
+        out.worst_slip = std::max(out.worst_slip, std::abs(vn - w() * arm));
+      if (vn <= 0) out.stop_time = t_prev + (sim.time() - t_prev) * v_prev / (v_prev - vn);
+    }
+    if (!half_seen && sim.time() >= t_half - 1e-12) {
+      out.velocity_at_half = vn;
+      out.half_time = sim.time();
+      half_seen = true;
+    }
+    v_prev = vn;
+    t_prev = sim.time();
+  }
+  out.distance = x() - x0;
+  return out;
+}
+
+TEST(VerificationRolling, SphereRollingOnAPlaneDeceleratesAtFiveSeventhsMuRG) {
+  const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81, dt = 1e-5;
+  real arm = 0;
+  auto bed = rolling_sphere(R, mu_r, 0, v0, dt, &arm);
+  const SphereArrays& s = bed->scene.system->spheres;
+  const real m = s.body_mass[0], inertia = 0.4 * m * R * R;
+  const real decel = mu_r * m * g * R * arm / (inertia + m * arm * arm);
+  EXPECT_NEAR(decel / (5.0 / 7.0 * mu_r * g), 1, 1e-4);  // a = R (1 - 2e-5)
+  const real t_stop = v0 / decel, x_stop = v0 * v0 / (2 * decel);
+  const RollOut r = roll_out(
+      *bed->sim, 0.02, 0.5 * t_stop, t_stop + 0.05, arm, [&] { return s.velocity[0].x(); },
+      [&] { return s.angular_velocity[0].y(); }, [&] { return s.position[0].x(); });
+  const real v_half = v0 - decel * r.half_time;
+  std::cout << std::setprecision(8) << "rolling sphere (mu_r " << mu_r << ", v0 " << v0 << " m/s, dt " << dt
+            << " s): stop time / analytic " << r.stop_time / t_stop << ", distance / analytic "
+            << r.distance / x_stop << ", v(t_stop/2) / analytic " << r.velocity_at_half / v_half
+            << ", worst slip |v - w a| / v0 " << r.worst_slip / v0 << '\n';
+  EXPECT_NEAR(r.stop_time / t_stop, 1, 1e-6);
+  EXPECT_NEAR(r.distance / x_stop, 1, 3e-5);  // -1.1e-5: the at-rest creep over the last 0.05 s
+  EXPECT_NEAR(r.velocity_at_half / v_half, 1, 1e-6);
+  EXPECT_LT(r.worst_slip / v0, 1e-6) << "it must roll, not slide";
+}
+
+// The same roll-out for a clump: an "axle" of two equal spheres whose centres lie on the world
+// y axis, rolling about that axis on both member contacts (each carries N / 2 and the torque
+// mu_r R N / 2). I is the clump's own axial principal inertia (of the integrated union).
+TEST(VerificationRolling, ClumpAxleRollingOnAPlaneDeceleratesWithItsOwnInertia) {
+  const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81, dt = 5e-6;
+  RollingBed bed;
+  bed.scene.materials.add(rolling_material(mu_r));
+  bed.scene.finalize();
+  const ClumpTemplate axle =
+      ClumpTemplate::from_spheres({{Vec3(-1.5 * R, 0, 0), R}, {Vec3(1.5 * R, 0, 0), R}}, 200);
+  const real mass = 1500 * axle.volume;
+  const real delta = 0.5 * mass * g / rolling_pair_stiffness, arm = R - delta;
+  const Quat x_to_y(Eigen::AngleAxisd(pi / 2, Vec3::UnitZ()));
+  bed.scene.system->add_clump(axle, 0, Vec3(0, 0, arm), x_to_y, 0, Vec3(v0, 0, 0), Vec3(0, v0 / arm, 0));
+  const ClumpArrays& c = bed.scene.system->clumps;
+  const SphereArrays& s = bed.scene.system->spheres;
+  ASSERT_NEAR(std::abs(s.position[0].y()), 1.5 * R, 1e-12);  // the axle lies along y
+  ASSERT_NEAR(s.position[0].x(), 0, 1e-12);
+  ASSERT_NEAR(c.mass[0] / mass, 1, 1e-12);
+  const real inertia = c.principal_inertia[0][0];  // the smallest: about the line of centres
+  EXPECT_NEAR(inertia / (2 * 0.4 * 0.5 * mass * R * R), 1, 1e-3);  // two solid spheres
+  bed.start(0, dt);
+  const real decel = mu_r * mass * g * R * arm / (inertia + mass * arm * arm);
+  const real t_stop = v0 / decel, x_stop = v0 * v0 / (2 * decel);
+  const RollOut r = roll_out(
+      *bed.sim, 0.02, 0.5 * t_stop, t_stop + 0.05, arm, [&] { return c.velocity[0].x(); },
+      [&] { return bed.scene.system->clump_angular_velocity(0).y(); }, [&] { return c.position[0].x(); });
+  const real v_half = v0 - decel * r.half_time;
+  std::cout << std::setprecision(8) << "rolling clump axle (mu_r " << mu_r << ", v0 " << v0 << " m/s, dt "
+            << dt << " s): deceleration / ((5/7) mu_r g) " << decel / (5.0 / 7.0 * mu_r * g)
+            << ", stop time / analytic " << r.stop_time / t_stop << ", distance / analytic "
+            << r.distance / x_stop << ", v(t_stop/2) / analytic " << r.velocity_at_half / v_half
+            << ", worst slip |v - w a| / v0 " << r.worst_slip / v0 << '\n';
+  EXPECT_NEAR(r.stop_time / t_stop, 1, 1e-6);
+  EXPECT_NEAR(r.distance / x_stop, 1, 3e-5);
+  EXPECT_NEAR(r.velocity_at_half / v_half, 1, 1e-6);
+  EXPECT_LT(r.worst_slip / v0, 1e-6) << "it must roll, not slide";
+  EXPECT_LT(std::abs(c.velocity[0].y()) + std::abs(c.position[0].y()), 1e-9) << "no drift along the axle";
+}
+
+// Two spheres of radii R1 != R2 in a frictionless, elastic head-on collision in free space with
+// opposite spins about an axis normal to the line of centres: the only torque is the rolling
+// one, so each spin changes by mu_r R* J / I with J = int F_n dt = 2 m* v (e = 1), R* = R1 R2 /
+// (R1 + R2). Per step the rolling torque and the normal force share F_n, so the angular impulse
+// over the linear impulse is mu_r R* to round-off; the impulse itself is 2 m* v to the time
+// discretisation.
+TEST(VerificationRolling, SphereSphereCollisionSpinChangeUsesTheHarmonicMeanRadius) {
+  const real r1 = 2.5e-3, r2 = 5e-3, mu_r = 0.1, v = 0.2, spin = 50;
+  test::Scene scene;
+  Material m = rolling_material(mu_r);
+  m.friction = 0;
+  m.restitution = 1;
+  scene.materials.add(m);
+  scene.finalize();
+  scene.system->add_sphere(Vec3(-r1 - 1e-5, 0, 0), r1, 0, Vec3(v / 2, 0, 0), Vec3(0, spin, 0));
+  scene.system->add_sphere(Vec3(r2 + 1e-5, 0, 0), r2, 0, Vec3(-v / 2, 0, 0), Vec3(0, -spin, 0));
+  const SphereArrays& s = scene.system->spheres;
+  const real m1 = s.body_mass[0], m2 = s.body_mass[1], m_eff = m1 * m2 / (m1 + m2);
+  const real i1 = 0.4 * m1 * r1 * r1, i2 = 0.4 * m2 * r2 * r2, r_eff = r1 * r2 / (r1 + r2);
+  const Vec3 p1 = m1 * s.velocity[0], w1 = s.angular_velocity[0], w2 = s.angular_velocity[1];
+  SimulationSettings st;
+  st.gravity = Vec3::Zero();
+  st.time_step = 1e-6;  // contact time pi sqrt(m*/k) = 9.3e-5 s
+  st.contact.rolling = true;
+  Simulation sim(*scene.system, {}, st);
+  sim.run(1000);  // 1 ms: well after the contact
+  ASSERT_LT(s.velocity[0].x(), 0) << "the spheres must have collided and separated";
+  const real impulse = std::abs(m1 * s.velocity[0].x() - p1.x());
+  const real angular_1 = i1 * (w1.y() - s.angular_velocity[0].y());
+  const real angular_2 = i2 * (s.angular_velocity[1].y() - w2.y());
+  std::cout << std::setprecision(10) << "sphere-sphere rolling (R1 " << r1 << ", R2 " << r2
+            << ", mu_r " << mu_r << "): normal impulse / 2 m* v " << impulse / (2 * m_eff * v)
+            << ", angular impulse on 1 / (mu_r R* J) " << angular_1 / (mu_r * r_eff * impulse)
+            << ", on 2 " << angular_2 / (mu_r * r_eff * impulse) << ", spins after "
+            << s.angular_velocity[0].y() << ", " << s.angular_velocity[1].y() << " rad/s\n";
+  EXPECT_NEAR(impulse / (2 * m_eff * v), 1, 2e-4);
+  EXPECT_NEAR(angular_1 / (mu_r * r_eff * impulse), 1, 1e-9);
+  EXPECT_NEAR(angular_2 / (mu_r * r_eff * impulse), 1, 1e-9);
+  EXPECT_GT(s.angular_velocity[0].y() - s.angular_velocity[1].y(), 0) << "the relative spin did not reverse";
+  EXPECT_LT(std::hypot(s.angular_velocity[0].x(), s.angular_velocity[0].z()), 1e-10) << "spin stays about y";
+}
+
+// After the roll-out the type-A torque chatters: each step w changes sign and the torque, of
+// fixed size M_r = mu_r R m g, kicks it back by at most M_r dt / I. Measured over 0.2 s at
+// rest: the residual spin, speed and kinetic energy, and the creep (the mean speed: a cycle
+// such as w_s, w_s - M_r dt / I need not average to zero, so the resting sphere drifts at a
+// constant speed set by the phase at which it stopped; measured 0.25 a M_r dt / I at dt = 1e-5 s
+// and 0.22 at 5e-6 s: it vanishes with dt). Bounds asserted: |w| <= M_r dt / I,
+// |v| <= a M_r dt / I, |creep| <= a M_r dt / (2 I), and the creep halves (to 25 %) with dt.
+TEST(VerificationRolling, TypeAChatterAtRestIsBoundedByOneTorqueStep) {
+  const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81;
+  real creeps[2] = {0, 0};
+  int run = 0;
+  for (const real dt : {1e-5, 5e-6}) {
+    real arm = 0;
+    auto bed = rolling_sphere(R, mu_r, 0, v0, dt, &arm);
+    const SphereArrays& s = bed->scene.system->spheres;
+    const real m = s.body_mass[0], inertia = 0.4 * m * R * R, i_contact = inertia + m * arm * arm;
+    const real t_stop = v0 / (mu_r * m * g * R * arm / i_contact);
+    bed->sim->run(std::size_t((t_stop + 0.02) / dt));
+    const real x0 = s.position[0].x(), t0 = bed->sim->time();
+    real w_max = 0, v_max = 0, e_max = 0;
+    while (bed->sim->time() < t0 + 0.2) {
+      bed->sim->step();
+      w_max = std::max(w_max, s.angular_velocity[0].norm());
+      v_max = std::max(v_max, std::hypot(s.velocity[0].x(), s.velocity[0].y()));
+      const real vz = s.velocity[0].z();  // the (damped) normal motion is not rolling
+      e_max = std::max(e_max, bed->scene.system->kinetic_energy() - 0.5 * m * vz * vz);
+    }
+    const real creep = (s.position[0].x() - x0) / (bed->sim->time() - t0);
+    const real kick = mu_r * R * m * g * dt / inertia;  // M_r dt / I
+    const real e0 = 0.5 * i_contact * (v0 / arm) * (v0 / arm);
+    std::cout << std::setprecision(4) << "type-A chatter at rest (mu_r " << mu_r << ", dt " << dt
+              << " s): max |w| " << w_max << " rad/s = " << w_max / kick << " M_r dt / I; max |v| "
+              << v_max << " m/s; max kinetic energy / initial " << e_max / e0 << "; creep " << creep
+              << " m/s = " << creep / (arm * kick) << " a M_r dt / I\n";
+    EXPECT_LE(w_max, kick);
+    EXPECT_LE(v_max, arm * kick);
+    EXPECT_LE(std::abs(creep), 0.5 * arm * kick);
+    EXPECT_LT(e_max / e0, 1e-8);
+    creeps[run++] = creep;
+  }
+  std::cout << "at-rest creep ratio dt / (dt/2): " << creeps[0] / creeps[1] << '\n';
+  EXPECT_NEAR(creeps[0] / creeps[1], 2, 0.5);
+}
+
+// On a slope the rolling torque holds a sphere at rest while tan(theta) < mu_r R / a (the
+// gravity torque about the contact point m g sin(theta) a is below mu_r R m g cos(theta)); above,
+// the sphere rolls without slip at g (a sin(theta) - mu_r R cos(theta)) m a / (I + m a^2)
+// = (5/7) g (sin(theta) - mu_r cos(theta)) for a = R. Held, it creeps downhill at the chatter's
+// mean speed, below one torque kick a M_r dt / I (at tan(theta) = mu_r / 2 measured 0.53 of it
+// at dt = 1e-5 s, 0.35 at 5e-6 s: it vanishes with dt, asserted at least linearly; 0.71 at
+// tan(theta) = 0.9 mu_r). Tested at tan(theta) / mu_r = 0.5, 0.9 (held) and 1.1, 2 (rolls).
+TEST(VerificationRolling, SphereOnASlopeIsHeldBelowTanThetaEqualsMuRAndRollsAbove) {
+  const real R = 5e-3, mu_r = 0.05, g = 9.81;
+  for (const real ratio : {0.5, 0.9, 1.1, 2.0}) {  // tan(theta) / mu_r
+    const real theta = std::atan(ratio * mu_r);
+    real creep_speed[2] = {0, 0};
+    int run = 0;
+    for (const real dt : {1e-5, 5e-6}) {
+      if (ratio != 0.5 && run > 0) break;  // the time-step convergence of the creep: one angle
+      real arm = 0;
+      auto bed = rolling_sphere(R, mu_r, theta, 0, dt, &arm);
+      const SphereArrays& s = bed->scene.system->spheres;
+      const real m = s.body_mass[0], i_contact = 0.4 * m * R * R + m * arm * arm;
+      bed->sim->run(std::size_t(0.05 / dt));
+      const real x1 = s.position[0].x(), v1 = s.velocity[0].x(), t1 = bed->sim->time();
+      real worst_slip = 0;
+      while (bed->sim->time() < t1 + 0.25 - 0.5 * dt) {
+        bed->sim->step();
+        worst_slip = std::max(worst_slip, std::abs(s.velocity[0].x() - s.angular_velocity[0].y() * arm));
+      }
+      const real t = bed->sim->time() - t1;
+      const real accel = (s.velocity[0].x() - v1) / t;
+      const real expected = g * (arm * std::sin(theta) - mu_r * R * std::cos(theta)) * m * arm / i_contact;
+      if (ratio < 1) {
+        creep_speed[run] = (s.position[0].x() - x1) / t;
+        const real kick = arm * mu_r * R * m * g * std::cos(theta) * dt / (0.4 * m * R * R);  // a M_r dt / I
+        std::cout << std::setprecision(6) << "slope tan(theta) = " << ratio << " mu_r, dt " << dt
+                  << " s: held, creep speed " << creep_speed[run] << " m/s = " << creep_speed[run] / kick
+                  << " a M_r dt / I; displacement over 0.25 s " << s.position[0].x() - x1
+                  << " m (rolling freely it would go " << 0.5 * 5.0 / 7.0 * g * std::sin(theta) * t * t << " m)\n";
+        EXPECT_GT(creep_speed[run], 0);
+        EXPECT_LT(creep_speed[run], kick);
+        // The chatter band: kicks of (M_r + D) dt / I, D = m g a sin(theta) the driving torque.
+        EXPECT_LT(std::abs(s.velocity[0].x()), (1 + ratio) * kick);
+      } else {
+        std::cout << std::setprecision(8) << "slope tan(theta) = " << ratio << " mu_r, dt " << dt
+                  << " s: acceleration / analytic " << accel / expected
+                  << ", analytic / ((5/7) g (sin - mu_r cos)) " << expected / (5.0 / 7.0 * g * (std::sin(theta) - mu_r * std::cos(theta)))
+                  << ", worst slip " << worst_slip << " m/s\n";
+        EXPECT_NEAR(accel / expected, 1, 1e-6);
+        EXPECT_LT(worst_slip, 1e-6 * expected * t);
+      }
+      ++run;
+    }
+    if (ratio == 0.5) {
+      std::cout << "creep speed ratio dt / (dt/2): " << creep_speed[0] / creep_speed[1] << '\n';
+      EXPECT_GT(creep_speed[0] / creep_speed[1], 1.6) << "the creep is a time-step artefact";
+    }
+  }
 }
 
 }  // namespace
