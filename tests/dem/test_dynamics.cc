@@ -283,8 +283,9 @@ constexpr real rolling_pair_stiffness = 1e5;  // series rule of two 2e5 bodies
 struct RollingBed {
   test::Scene scene;
   std::unique_ptr<Simulation> sim;
-  void start(real theta, real dt) {
+  void start(real theta, real dt, NormalModel normal = NormalModel::linear) {
     SimulationSettings s;
+    s.contact.normal = normal;
     s.gravity = 9.81 * Vec3(std::sin(theta), 0, -std::cos(theta));
     s.time_step = dt;
     s.contact.rolling = true;
@@ -298,17 +299,22 @@ struct RollingBed {
 /// One sphere of radius R resting on the floor at its equilibrium overlap under gravity tilted
 /// by theta (about y), moving at v0 along x and rolling without slip (w_y = v0 / a).
 std::unique_ptr<RollingBed> rolling_sphere(real radius, real rolling_friction, real theta, real v0, real dt,
-                                           real* arm) {
+                                           real* arm, NormalModel normal = NormalModel::linear) {
   auto bed = std::make_unique<RollingBed>();
   bed->scene.materials.add(rolling_material(rolling_friction));
   bed->scene.finalize();
   const real mass = 1500 * four_thirds * pi * radius * radius * radius;
-  const real delta = mass * 9.81 * std::cos(theta) / rolling_pair_stiffness;
+  const real weight = mass * 9.81 * std::cos(theta);
+  // Linear: k delta = W; Hertz: (4/3) E* sqrt(R) delta^(3/2) = W.
+  const real e_star = bed->scene.materials.pair(0, 0).effective_modulus;
+  const real delta = normal == NormalModel::hertz
+                         ? std::pow(weight / (four_thirds * e_star * std::sqrt(radius)), 2.0 / 3.0)
+                         : weight / rolling_pair_stiffness;
   *arm = radius - delta;
   bed->scene.system->add_sphere(Vec3(0, 0, radius - delta), radius, 0, Vec3(v0, 0, 0),
                                 Vec3(0, v0 / *arm, 0));
   EXPECT_NEAR(bed->scene.system->spheres.body_mass[0] / mass, 1, 1e-12);
-  bed->start(theta, dt);
+  bed->start(theta, dt, normal);
   return bed;
 }
 
@@ -349,27 +355,33 @@ RollOut roll_out(Simulation& sim, real t_settle, real t_half, real t_end, real a
   return out;
 }
 
+// Linear law and Hertz law (E = 1e8 Pa: delta / R = 2.6e-4; the arm a = R - delta is used).
 TEST(VerificationRolling, SphereRollingOnAPlaneDeceleratesAtFiveSeventhsMuRG) {
-  const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81, dt = 1e-5;
-  real arm = 0;
-  auto bed = rolling_sphere(R, mu_r, 0, v0, dt, &arm);
-  const SphereArrays& s = bed->scene.system->spheres;
-  const real m = s.body_mass[0], inertia = 0.4 * m * R * R;
-  const real decel = mu_r * m * g * R * arm / (inertia + m * arm * arm);
-  EXPECT_NEAR(decel / (5.0 / 7.0 * mu_r * g), 1, 1e-4);  // a = R (1 - 2e-5)
-  const real t_stop = v0 / decel, x_stop = v0 * v0 / (2 * decel);
-  const RollOut r = roll_out(
-      *bed->sim, 0.02, 0.5 * t_stop, t_stop + 0.05, arm, [&] { return s.velocity[0].x(); },
-      [&] { return s.angular_velocity[0].y(); }, [&] { return s.position[0].x(); });
-  const real v_half = v0 - decel * r.half_time;
-  std::cout << std::setprecision(8) << "rolling sphere (mu_r " << mu_r << ", v0 " << v0 << " m/s, dt " << dt
-            << " s): stop time / analytic " << r.stop_time / t_stop << ", distance / analytic "
-            << r.distance / x_stop << ", v(t_stop/2) / analytic " << r.velocity_at_half / v_half
-            << ", worst slip |v - w a| / v0 " << r.worst_slip / v0 << '\n';
-  EXPECT_NEAR(r.stop_time / t_stop, 1, 1e-6);
-  EXPECT_NEAR(r.distance / x_stop, 1, 3e-5);  // -1.1e-5: the at-rest creep over the last 0.05 s
-  EXPECT_NEAR(r.velocity_at_half / v_half, 1, 1e-6);
-  EXPECT_LT(r.worst_slip / v0, 1e-6) << "it must roll, not slide";
+  for (const NormalModel normal : {NormalModel::linear, NormalModel::hertz}) {
+    const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81, dt = 1e-5;
+    real arm = 0;
+    auto bed = rolling_sphere(R, mu_r, 0, v0, dt, &arm, normal);
+    const SphereArrays& s = bed->scene.system->spheres;
+    const real m = s.body_mass[0], inertia = 0.4 * m * R * R;
+    const real decel = mu_r * m * g * R * arm / (inertia + m * arm * arm);
+    if (normal == NormalModel::linear)  // a = R (1 - 1.5e-5)
+      EXPECT_NEAR(decel / (5.0 / 7.0 * mu_r * g), 1, 1e-4);
+    const real t_stop = v0 / decel, x_stop = v0 * v0 / (2 * decel);
+    const RollOut r = roll_out(
+        *bed->sim, 0.02, 0.5 * t_stop, t_stop + 0.05, arm, [&] { return s.velocity[0].x(); },
+        [&] { return s.angular_velocity[0].y(); }, [&] { return s.position[0].x(); });
+    const real v_half = v0 - decel * r.half_time;
+    const char* law = normal == NormalModel::hertz ? "Hertz" : "linear";
+    std::cout << std::setprecision(8) << "rolling sphere, " << law << " law (a / R " << arm / R
+              << ", mu_r " << mu_r << ", v0 " << v0 << " m/s, dt " << dt
+              << " s): stop time / analytic " << r.stop_time / t_stop << ", distance / analytic "
+              << r.distance / x_stop << ", v(t_stop/2) / analytic " << r.velocity_at_half / v_half
+              << ", worst slip |v - w a| / v0 " << r.worst_slip / v0 << '\n';
+    EXPECT_NEAR(r.stop_time / t_stop, 1, 1e-6);
+    EXPECT_NEAR(r.distance / x_stop, 1, 3e-5);  // -1.1e-5: the at-rest creep over the last 0.05 s
+    EXPECT_NEAR(r.velocity_at_half / v_half, 1, 1e-6);
+    EXPECT_LT(r.worst_slip / v0, 1e-6) << "it must roll, not slide";
+  }
 }
 
 // The same roll-out for a clump: an "axle" of two equal spheres whose centres lie on the world
@@ -533,7 +545,8 @@ TEST(VerificationRolling, SphereOnASlopeIsHeldBelowTanThetaEqualsMuRAndRollsAbov
         std::cout << std::setprecision(6) << "slope tan(theta) = " << ratio << " mu_r, dt " << dt
                   << " s: held, creep speed " << creep_speed[run] << " m/s = " << creep_speed[run] / kick
                   << " a M_r dt / I; displacement over 0.25 s " << s.position[0].x() - x1
-                  << " m (rolling freely it would go " << 0.5 * 5.0 / 7.0 * g * std::sin(theta) * t * t << " m)\n";
+                  << " m (rolling freely it would go " << 0.5 * 5.0 / 7.0 * g * std::sin(theta) * t * t
+                  << " m)\n";
         EXPECT_GT(creep_speed[run], 0);
         EXPECT_LT(creep_speed[run], kick);
         // The chatter band: kicks of (M_r + D) dt / I, D = m g a sin(theta) the driving torque.
@@ -541,7 +554,8 @@ TEST(VerificationRolling, SphereOnASlopeIsHeldBelowTanThetaEqualsMuRAndRollsAbov
       } else {
         std::cout << std::setprecision(8) << "slope tan(theta) = " << ratio << " mu_r, dt " << dt
                   << " s: acceleration / analytic " << accel / expected
-                  << ", analytic / ((5/7) g (sin - mu_r cos)) " << expected / (5.0 / 7.0 * g * (std::sin(theta) - mu_r * std::cos(theta)))
+                  << ", analytic / ((5/7) g (sin - mu_r cos)) "
+                  << expected / (5.0 / 7.0 * g * (std::sin(theta) - mu_r * std::cos(theta)))
                   << ", worst slip " << worst_slip << " m/s\n";
         EXPECT_NEAR(accel / expected, 1, 1e-6);
         EXPECT_LT(worst_slip, 1e-6 * expected * t);
