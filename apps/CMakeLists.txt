@@ -11,8 +11,9 @@ target_compile_definitions(anode_app_common PUBLIC ANODE_REFERENCE_DIR="${CMAKE_
 target_link_libraries(anode_app_common dem)  # plain signature (deal_ii_setup_target)
 deal_ii_setup_target(anode_app_common)
 
-add_executable(anode
-  main.cc
+# The command line and all subcommands: a library, so that tests/apps can also run it in-process.
+add_library(anode_cli STATIC
+  command_line.cc
   commands.cc
   pour/pour.cc
   conduct/conduct.cc
@@ -28,7 +29,10 @@ add_executable(anode
   voids/voids.cc
   compact/compact.cc
   penetrate/penetrate.cc
-  ${ANODE_SANITIZER_SOURCES}
 )
-target_link_libraries(anode anode_app_common dem dem_geometry models fem coupling)
+target_link_libraries(anode_cli anode_app_common dem dem_geometry models fem coupling)
+deal_ii_setup_target(anode_cli)
+
+add_executable(anode main.cc ${ANODE_SANITIZER_SOURCES})
+target_link_libraries(anode anode_cli)
 deal_ii_setup_target(anode)

@@ -29,4 +29,8 @@ struct Command {
 /// All subcommands, in the order `anode --help` lists them (defined in apps/commands.cc).
 const std::vector<Command>& commands();
 
+/// `anode ARGS...` (argv[0] the program name) after MPI is up: prints help, templates and errors
+/// (only where `root`) and returns the exit code; defined in apps/command_line.cc.
+int run_command_line(const std::vector<std::string>& argv, bool root);
+
 }  // namespace anode

@@ -1,5 +1,7 @@
 // The `anode` command line as a user meets it: help, parameter templates, bad input, and a real
-// run whose VTK output is read back with VTK's own XML reader (what ParaView uses).
+// run whose VTK output is read back with VTK's own XML reader (what ParaView uses). The help and
+// templates of every subcommand also run in-process, through the command line the binary runs
+// (apps/command_line.cc): a start of the binary costs about 1 s.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,12 +17,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <regex>
 #include <sstream>
 #include <string>
 
 #include "../scratch_dir.h"
 #include "anode_runner.h"
+#include "common/command.h"
 #include "dem/io/hdf5_file.h"
 
 namespace {
@@ -36,6 +40,22 @@ std::string slurp(const fs::path& p) {
 
 using anode_test::Result;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
+
+/// `anode ARGS...` in-process (no MPI: what the root process prints), its output captured.
+Result anode_in_process(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  struct Capture {
+    std::streambuf *out, *err;
+    ~Capture() {
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } capture{std::cout.rdbuf(out.rdbuf()), std::cerr.rdbuf(err.rdbuf())};
+  std::vector<std::string> argv{"anode"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int code = anode::run_command_line(argv, true);
+  return {code, out.str(), err.str()};
+}
 
 std::vector<std::string> command_names() {
   const Result r = anode("--help");
@@ -71,23 +91,36 @@ fs::path write_file(const std::string& name, const std::string& text) {
   return p;
 }
 
+// `anode --help` lists the registry; every command in it has --help (exit 0, its usage) and prm and
+// JSON templates. The binary runs the listing, one command's help and an unknown command; the
+// help and templates of every command run in-process (48 starts of the binary took ~50 s).
 TEST(UnitCommandLine, HelpListsCommandsAndEachHasHelpAndTemplate) {
   const auto names = command_names();
   ASSERT_FALSE(names.empty());
   EXPECT_NE(std::find(names.begin(), names.end(), "pour"), names.end());
+  std::vector<std::string> registry;
+  for (const auto& c : anode::commands()) registry.push_back(c.name);
+  EXPECT_EQ(names, registry);
+  const Result pour = anode("pour --help");
+  EXPECT_EQ(pour.code, 0);
+  EXPECT_NE(pour.out.find("usage: anode pour"), std::string::npos) << pour.out;
+  EXPECT_EQ(anode("no-such-command").code, 2);
   for (const auto& name : names) {
-    const Result help = anode(name + " --help");
-    EXPECT_EQ(help.code, 0) << name;
+    const Result help = anode_in_process({name, "--help"});
+    EXPECT_EQ(help.code, 0) << name << "\n" << help.err;
     EXPECT_NE(help.out.find("usage: anode " + name), std::string::npos) << name;
-    const Result prm = anode(name + " --print-parameters");
-    EXPECT_EQ(prm.code, 0) << name;
+    const Result prm = anode_in_process({name, "--print-parameters"});
+    EXPECT_EQ(prm.code, 0) << name << "\n" << prm.err;
     EXPECT_NE(prm.out.find("subsection Output"), std::string::npos) << name << "\n" << prm.out;
     EXPECT_NE(prm.out.find("set directory"), std::string::npos) << name;
-    const Result json = anode(name + " --print-parameters json");
-    EXPECT_EQ(json.code, 0) << name;
+    const Result json = anode_in_process({name, "--print-parameters", "json"});
+    EXPECT_EQ(json.code, 0) << name << "\n" << json.err;
     EXPECT_EQ(json.out.find_first_not_of(" \n"), json.out.find('{')) << name;
   }
-  EXPECT_EQ(anode("no-such-command").code, 2);
+  const Result two_words = anode_in_process({"shapes", "generate", "--help"});
+  EXPECT_EQ(two_words.code, 0);
+  EXPECT_NE(two_words.out.find("usage: anode shapes-generate"), std::string::npos);
+  EXPECT_EQ(anode_in_process({"no-such-command"}).code, 2);
 }
 
 // A malformed file must give one line naming the file and the entry, exit code 2, and leave
