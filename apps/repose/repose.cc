@@ -19,6 +19,7 @@
 // one, its profile.csv), no simulation.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <limits>
 #include <sstream>
@@ -91,6 +92,14 @@ void declare(ParameterHandler& prm) {
 }
 
 constexpr double gate_settled_rms_speed = 0.05;  // [m/s], the gate opens only on a settled sample
+// The lowest sphere bottom while the gate is closed (the record that shows the gate held) is the
+// minimum over every 100th step and the step the gate opens, not a scan of all spheres each step.
+// A grain that got through or past the gate falls to the floor and stays below it, so a later
+// sample (100 steps: 0.3 ms at the automatic step of the test scene) or the one at opening sees
+// it. A sample can miss the deepest moment of an impact on the gate, a contact overlap: in the
+// test scene (apps_tests ReposeGate...) the overlap was 0.076 mm scanned every step, 0.056 mm
+// sampled, against the 0.25 mm the test allows.
+constexpr std::uint64_t lowest_bottom_sample_steps = 100;
 
 double degrees_or_minus_one(double rad) { return std::isnan(rad) ? -1 : rad * 180 / dem::pi; }
 
@@ -353,9 +362,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
     if (gate == Gate::closed) {
-      for (std::size_t i = 0; i < system.spheres.size(); ++i)
-        lowest_while_closed = std::min(lowest_while_closed, system.spheres.position[i].z() - system.spheres.radius[i]);
-      if (sim.time() >= gate_open - 0.5 * dt) {
+      const bool open_now = sim.time() >= gate_open - 0.5 * dt;
+      if (open_now || sim.step_count() % lowest_bottom_sample_steps == 0)
+        for (std::size_t i = 0; i < system.spheres.size(); ++i)
+          lowest_while_closed = std::min(lowest_while_closed, system.spheres.position[i].z() - system.spheres.radius[i]);
+      if (open_now) {
         const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
         std::string why;
         if (!feeder.done())
