@@ -46,14 +46,18 @@ if(NOT DEAL_II_WITH_TRILINOS OR NOT DEAL_II_WITH_P4EST OR NOT DEAL_II_WITH_MPI)
   message(FATAL_ERROR "deal.II must be built with Trilinos, p4est and MPI (Debian's libdeal.ii-dev is)")
 endif()
 
-# Project version and git revision, recorded in every run.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE ANODE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0)
-  set(ANODE_GIT_REVISION "unknown")
-endif()
-configure_file(dem/include/dem/core/version.h.in ${CMAKE_BINARY_DIR}/generated/dem/core/version.h @ONLY)
+# Project version and git revision, recorded in every run.json and checkpoint. The header is
+# regenerated on every build (cmake/git_revision.cmake), so an incremental build does not keep
+# the revision of the last configure.
+set(ANODE_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/dem/core/version.h)
+set(_anode_version_args -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DINPUT=${CMAKE_SOURCE_DIR}/dem/include/dem/core/version.h.in -DOUTPUT=${ANODE_VERSION_HEADER}
+    -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake)
+execute_process(COMMAND ${CMAKE_COMMAND} ${_anode_version_args})
+add_custom_target(anode_version_header
+                  COMMAND ${CMAKE_COMMAND} ${_anode_version_args}
+                  BYPRODUCTS ${ANODE_VERSION_HEADER}
+                  COMMENT "version header (git revision)")
 
 add_subdirectory(dem)
 add_subdirectory(models)

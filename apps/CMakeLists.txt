@@ -32,6 +32,7 @@ add_library(anode_cli STATIC
 )
 target_link_libraries(anode_cli anode_app_common dem dem_geometry models fem coupling)
 deal_ii_setup_target(anode_cli)
+add_dependencies(anode_cli anode_version_header)  # command_line.cc prints the revision
 
 add_executable(anode main.cc ${ANODE_SANITIZER_SOURCES})
 target_link_libraries(anode anode_cli)

@@ -34,6 +34,7 @@ add_library(dem
   src/walls/wall.cc
 )
 target_include_directories(dem PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+add_dependencies(dem anode_version_header)  # run_directory.cc and checkpoint.cc record the revision
 target_include_directories(dem SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(dem PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE ${HDF5_C_LIBRARIES})
 target_compile_options(dem PRIVATE -Wall -Wextra)
