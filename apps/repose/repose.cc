@@ -62,8 +62,13 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "slot_height_mm", 40, 1, 1e4,
                "Rain mode: height of the release slot, which starts 1 mm above the funnel top [mm].");
   declare_real(prm, "feed_time_s", 0.4, 0, 1e3,
-               "Layers mode: time over which the layers are released into the funnel [s]. Rain "
-               "mode: the next release waits until the slot is free.");
+               "Layers mode, and rain mode with grains_per_release > 0: time over which the "
+               "layers or batches are released into the funnel [s]. A release also waits until "
+               "the slot is free.");
+  declare_int(prm, "grains_per_release", 0, 0, 1000000,
+              "Rain mode: at most this many grains per release, the releases spread evenly over "
+              "feed_time_s (a trickle onto the growing heap); 0 = the whole sample in as few "
+              "releases as fit the slot (one for 10 g).");
   declare_real(prm, "run_time_s", 2.0, 0, 1e4,
                "Simulated time after the last layer (with a gate: after the gate opens), for the "
                "outflow and the heap to come to rest [s].");
@@ -235,6 +240,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double z_out = 1e-3 * prm.get_double("orifice_height_mm");
   const double feed_time = prm.get_double("feed_time_s");
   const bool rain = prm.get("feed_mode") == "rain";
+  const std::size_t per_release = std::size_t(prm.get_integer("grains_per_release"));
   const double slot_height = 1e-3 * prm.get_double("slot_height_mm");
   const double run_time = prm.get_double("run_time_s");
   const double gate_open = prm.get_double("gate_open_time_s");
@@ -315,7 +321,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::ParticleSystem system(sample.materials, density_scale);
   const double z_insert = z_top - 2 * b;
   auto release = [&]() {
-    return rain ? feeder.insert_rain(system, slot_bottom, slot_bottom + slot_height)
+    return rain ? feeder.insert_rain(system, slot_bottom, slot_bottom + slot_height, 300, dem::Vec3::Zero(),
+                                     per_release > 0 ? per_release : std::numeric_limits<std::size_t>::max())
                 : feeder.insert_layer(system, z_insert - b);
   };
   if (release() == 0)
@@ -337,9 +344,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (gated) sim.walls()[gate_wall].set_state(dem::Vec3(gate_speed * gate_open, 0, 0), 0, dem::Vec3::Zero(), 0);
   sim.setup();
   const double dt = sim.settings().time_step;
-  const std::size_t n_layers = rain ? 1 : feeder.layers_needed();
+  const std::size_t n_layers =
+      rain ? (per_release > 0 ? (feeder.size() + per_release - 1) / per_release : 1) : feeder.layers_needed();
   const double interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
-  if (gated && !rain && interval * double(n_layers - 1) >= gate_open)
+  if (gated && interval * double(n_layers - 1) >= gate_open)
     throw dem::InputError(dem::cat("Funnel/gate_open_time_s = ", gate_open, " s: the layers are fed until ",
                                    interval * double(n_layers - 1), " s; open the gate later"));
 

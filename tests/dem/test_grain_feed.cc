@@ -121,6 +121,16 @@ TEST(VerificationGrainFeed, RainFillsTheSlotWithoutOverlapAndBeatsTheLattice) {
   // A fresh slot above takes more.
   EXPECT_GT(feeder.insert_rain(*sc.system, z1, z1 + 0.01, 300), 0u);
   EXPECT_THROW(feeder.insert_rain(*sc.system, z1, z1, 300), InputError);
+  // A trickle: a batch limit stops the call at that many grains although more would fit, and the
+  // next call goes on with the next grains of the sample.
+  GrainFeeder trickle(library, grains, area, 7);
+  test::Scene sc2;
+  sc2.materials.add(m);
+  sc2.finalize();
+  EXPECT_EQ(trickle.insert_rain(*sc2.system, z0, z1, 300, Vec3::Zero(), 5), 5u);
+  EXPECT_EQ(trickle.insert_rain(*sc2.system, z1, z1 + 0.01, 300, Vec3::Zero(), 5), 5u);
+  EXPECT_EQ(trickle.inserted(), 10u);
+  EXPECT_EQ(sc2.system->n_clumps(), 10u);
 }
 
 // The VBD skeleton's feed with the 30-sphere coke library (meshes/coke/-4+8): 10 g of -4+8

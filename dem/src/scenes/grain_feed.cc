@@ -81,7 +81,7 @@ std::size_t GrainFeeder::insert_layer(ParticleSystem& system, real z_bottom, con
 }
 
 std::size_t GrainFeeder::insert_rain(ParticleSystem& system, real z_bottom, real z_top,
-                                     int max_tries, const Vec3& velocity) {
+                                     int max_tries, const Vec3& velocity, std::size_t max_grains) {
   if (!(z_top > z_bottom)) throw InputError(cat("grain feeder: rain slot top ", z_top, " m must be above its bottom ", z_bottom, " m"));
   if (max_tries < 1) throw InputError(cat("grain feeder: max_tries = ", max_tries, " must be >= 1"));
   auto uniform = [&] { return real(rng_() >> 11) * (1.0 / 9007199254740992.0); };
@@ -105,7 +105,7 @@ std::size_t GrainFeeder::insert_rain(ParticleSystem& system, real z_bottom, real
         present_radius.push_back(s.radius[i]);
       }
   }
-  while (!done()) {
+  while (!done() && n < max_grains) {
     const ClumpTemplate& t = scaled_[next_];
     const real b = t.bounding_radius;
     bool ok = false;

@@ -6,6 +6,7 @@
 // when it lands), so a scene swaps shapes by changing the vector it passes in.
 #include <cstdint>
 #include <random>
+#include <limits>
 #include <vector>
 
 #include "dem/particles/clump_template.h"
@@ -57,9 +58,11 @@ class GrainFeeder {
   /// sphere already in the system (a free-space test: the slot need not be empty). Up to
   /// `max_tries` trials per grain; the call stops at the first grain that does not fit and
   /// returns the number inserted. Unlike insert_layer, elongated grains are not spaced by the
-  /// largest bounding sphere, so a slot takes many more of them.
+  /// largest bounding sphere, so a slot takes many more of them. At most `max_grains` grains
+  /// per call (a trickle feed releases small batches).
   std::size_t insert_rain(ParticleSystem& system, real z_bottom, real z_top, int max_tries = 300,
-                          const Vec3& velocity = Vec3::Zero());
+                          const Vec3& velocity = Vec3::Zero(),
+                          std::size_t max_grains = std::numeric_limits<std::size_t>::max());
 
   bool done() const { return next_ == grains_.size(); }
   std::size_t inserted() const { return next_; }
