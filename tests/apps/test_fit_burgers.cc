@@ -23,13 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // One scratch directory per test process, removed when the program ends (also after a failure).
 const fs::path& scratch() {
   static const anode_test::ScratchDir dir("anode_fit_burgers");

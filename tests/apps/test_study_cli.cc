@@ -103,7 +103,7 @@ TEST(VerificationStudy, ReanalysisOfTheSavedStateReproducesTheRunAndSeparatesMod
   EXPECT_LE(ov[0].at("grain_contacts"), 1.05 * ran[0].at("grain_contacts"));
   EXPECT_NE(ov[0].at("mean_contact_radius_um"), ran[0].at("mean_contact_radius_um"));
   // Another seed is another sample: rejected before anything is written; so is a missing file.
-  for (const std::string bad : {small_bed(2) + state, small_bed(1) + " --set Analysis/reanalyse_state=" +
+  for (const std::string& bad : {small_bed(2) + state, small_bed(1) + " --set Analysis/reanalyse_state=" +
                                                           (root / "none.h5").string()}) {
     const Result r = anode("study --quiet --out " + (root / "bad").string() + bad);
     EXPECT_EQ(r.code, 2) << r.err;

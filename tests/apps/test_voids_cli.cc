@@ -184,7 +184,9 @@ TEST(VerificationVoidsCommand, TopPlaneColumnSetsThePlaneAndALowerPlaneNeverAdds
     const auto [top, spheres] = filling_top(out / "filling.vtu");
     EXPECT_EQ(double(spheres), n);
     EXPECT_LE(top, 1e-3 * p.plane_mm * (1 + 1e-9)) << p.column;  // no filling sphere above the plane
-    if (p.plane_mm == 8) EXPECT_GT(top, 6e-3);  // the holes at z = 6 mm are used under the 8 mm plane only
+    if (p.plane_mm == 8) {
+      EXPECT_GT(top, 6e-3);  // the holes at z = 6 mm are used under the 8 mm plane only
+    }
   }
 }
 
