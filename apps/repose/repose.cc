@@ -325,7 +325,18 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                                      per_release > 0 ? per_release : std::numeric_limits<std::size_t>::max())
                 : feeder.insert_layer(system, z_insert - b);
   };
-  if (release() == 0)
+  // The feed as it happened (run.json "feed"): releases, the largest one, the time of the last.
+  std::size_t releases = 0, largest_release = 0;
+  double last_release_time = 0;
+  auto record_release = [&](std::size_t grains, double t) {
+    if (grains == 0) return;
+    ++releases;
+    largest_release = std::max(largest_release, grains);
+    last_release_time = t;
+  };
+  const std::size_t first_release = release();
+  record_release(first_release, 0);
+  if (first_release == 0)
     throw dem::InputError(dem::cat("Funnel: not one grain fits the release slot (slot_height_mm = ",
                                    1e3 * slot_height, ", top_diameter_mm = ", 2e3 * r_top,
                                    "); raise Funnel/slot_height_mm"));
@@ -408,7 +419,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     }
     if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt &&
         dem::highest_sphere_top(system) < (rain ? slot_bottom : z_insert - 2 * b)) {
-      release();
+      record_release(release(), sim.time());
       next_layer += interval;
     }
     sim.step();
@@ -420,6 +431,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     }
   }
   progress.finish();
+  {
+    dem::io::Json rec = dem::io::Json::object();
+    rec.set("releases", double(releases));
+    rec.set("largest_release_grains", double(largest_release));
+    rec.set("last_release_time_s", last_release_time);
+    rec.set("grains_fed", double(feeder.inserted()));
+    dir.record("feed", rec);
+  }
   if (!feeder.done()) {
     dir.fail(dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains entered the funnel"));
     throw dem::SimulationError(dem::cat("repose: only ", feeder.inserted(), " of ", feeder.size(),

@@ -204,6 +204,38 @@ TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
   fs::remove_all(out);
 }
 
+// Funnel/grains_per_release: the sample is rained in batches of at most that many grains, the
+// releases spread over feed_time_s (a release may wait for the slot to clear, never start early),
+// and every grain still reaches the floor.
+TEST(VerificationLabScenes, ReposeTrickleReleasesBatchesOverTheFeedTime) {
+  const fs::path out = scratch() / "repose_trickle";
+  fs::remove_all(out);
+  const Result r = anode("repose --quiet --out " + out.string() + reference_option() +
+                         " --set Sample/sample_mass_g=1.0 --set Shapes/spheres_per_clump=4"
+                         " --set Funnel/slot_height_mm=15 --set Funnel/grains_per_release=5"
+                         " --set Funnel/feed_time_s=0.2 --set Funnel/run_time_s=0.25");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::ifstream run(out / "run.json");
+  std::stringstream s;
+  s << run.rdbuf();
+  const std::string json = s.str();
+  const auto number = [&](const std::string& key) {
+    const auto at = json.find("\"" + key + "\": ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return at == std::string::npos ? -1e300 : std::atof(json.c_str() + at + key.size() + 4);
+  };
+  auto summary = csv_row(out / "summary.csv");
+  const double grains = summary["grains"];
+  ASSERT_GE(grains, 20);
+  EXPECT_EQ(number("grains_fed"), grains);
+  EXPECT_EQ(number("releases"), std::ceil(grains / 5));
+  EXPECT_LE(number("largest_release_grains"), 5);
+  EXPECT_GE(number("last_release_time_s"), 0.2 - 1e-6);  // never earlier than the schedule
+  EXPECT_LT(number("last_release_time_s"), 0.3);         // a wait for the slot, not a stall
+  EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
+  fs::remove_all(out);
+}
+
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
