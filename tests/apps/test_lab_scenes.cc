@@ -58,6 +58,14 @@ vtkSmartPointer<vtkXMLUnstructuredGridReader> read_vtu(const fs::path& p) {
   return reader;
 }
 
+/// The first number after "key": in a run directory's run.json (-1e300 and a failure if absent).
+double run_json_number(const fs::path& dir, const std::string& key) {
+  const std::string json = anode_test::slurp_file(dir / "run.json");
+  const auto at = json.find("\"" + key + "\": ");
+  EXPECT_NE(at, std::string::npos) << key << " in " << (dir / "run.json");
+  return at == std::string::npos ? -1e300 : std::atof(json.c_str() + at + key.size() + 4);
+}
+
 std::string reference_option() {
   const char* env = std::getenv("ANODE_REFERENCE_DIR");
   return std::string(" --set Sample/reference_directory=") + (env ? env : ANODE_REFERENCE_DIR);
@@ -72,10 +80,7 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
                          " --set Vibration/duration_s=0.05 --set Vibration/settle_time_s=0.05"
                          " --set Feed/release_height_mm=15 --set Feed/slot_height_mm=10");
   ASSERT_EQ(r.code, 0) << r.err;
-  std::ifstream run(out / "run.json");
-  std::stringstream s;
-  s << run.rdbuf();
-  EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos);
+  EXPECT_NE(anode_test::slurp_file(out / "run.json").find("\"status\": \"complete\""), std::string::npos);
   auto summary = csv_row(out / "summary.csv");
   EXPECT_NEAR(summary["sample_mass_g"], 1.0, 0.01);  // mass closure of the population, all in the cylinder
   const double area_cm2 = 3.14159265358979 * 1.85 * 1.85;
@@ -112,15 +117,9 @@ TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
                          " --set Shapes/spheres_per_clump=4");
   ASSERT_EQ(r.code, 0) << r.err;
   auto summary = csv_row(out / "summary.csv");
-  std::ifstream run(out / "run.json");
-  std::stringstream s;
-  s << run.rdbuf();
-  const std::string json = s.str();
-  const auto at = json.find("\"grains\": ");
-  ASSERT_NE(at, std::string::npos);
-  const int population = std::atoi(json.c_str() + at + 10);
+  const double population = run_json_number(out, "grains");
   EXPECT_GE(population, 3);
-  EXPECT_EQ(int(summary["grains"]), population);  // every grain of the sample was fed
+  EXPECT_EQ(summary["grains"], population);  // every grain of the sample was fed
   EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
   const auto reader = read_vtu(out / "spheres.vtu");
   vtkUnstructuredGrid* grid = reader->GetOutput();
@@ -149,15 +148,7 @@ TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
   const Result r = anode("repose --quiet --out " + out.string() + reference_option() + scene +
                          " --set Funnel/gate_open_time_s=0.3");
   ASSERT_EQ(r.code, 0) << r.err;
-  std::ifstream run(out / "run.json");
-  std::stringstream s;
-  s << run.rdbuf();
-  const std::string json = s.str();
-  const auto number = [&](const std::string& key) {
-    const auto at = json.find("\"" + key + "\": ");
-    EXPECT_NE(at, std::string::npos) << key;
-    return at == std::string::npos ? -1e300 : std::atof(json.c_str() + at + key.size() + 4);
-  };
+  const auto number = [&](const std::string& key) { return run_json_number(out, key); };
   const double gate_mm = number("height_mm");
   EXPECT_LT(gate_mm, 30.0);  // just under the 30 mm outlet
   EXPECT_GT(gate_mm, 29.0);
@@ -215,15 +206,7 @@ TEST(VerificationLabScenes, ReposeTrickleReleasesBatchesOverTheFeedTime) {
                          " --set Funnel/slot_height_mm=15 --set Funnel/grains_per_release=5"
                          " --set Funnel/feed_time_s=0.2 --set Funnel/run_time_s=0.25");
   ASSERT_EQ(r.code, 0) << r.err;
-  std::ifstream run(out / "run.json");
-  std::stringstream s;
-  s << run.rdbuf();
-  const std::string json = s.str();
-  const auto number = [&](const std::string& key) {
-    const auto at = json.find("\"" + key + "\": ");
-    EXPECT_NE(at, std::string::npos) << key;
-    return at == std::string::npos ? -1e300 : std::atof(json.c_str() + at + key.size() + 4);
-  };
+  const auto number = [&](const std::string& key) { return run_json_number(out, key); };
   auto summary = csv_row(out / "summary.csv");
   const double grains = summary["grains"];
   ASSERT_GE(grains, 20);
