@@ -48,12 +48,11 @@ endif()
 
 # Project version and git revision, recorded in every run.json and checkpoint. The header is
 # regenerated on every build (cmake/git_revision.cmake), so an incremental build does not keep
-# the revision of the last configure.
+# the revision of the last configure; dem and anode_cli, whose sources include it, depend on it.
 set(ANODE_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/dem/core/version.h)
 set(_anode_version_args -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
     -DINPUT=${CMAKE_SOURCE_DIR}/dem/include/dem/core/version.h.in -DOUTPUT=${ANODE_VERSION_HEADER}
     -DPROJECT_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake)
-execute_process(COMMAND ${CMAKE_COMMAND} ${_anode_version_args})
 add_custom_target(anode_version_header
                   COMMAND ${CMAKE_COMMAND} ${_anode_version_args}
                   BYPRODUCTS ${ANODE_VERSION_HEADER}
