@@ -17,6 +17,11 @@
 // funnel while it is fed and settles; at the opening time it slides away horizontally.
 // Refit (Fit/only_from = a finished run directory): the fits of its spheres.vtu (or, without
 // one, its profile.csv), no simulation.
+// Lifted cylinder (Heap/method = lifted_cylinder): instead of the funnel, the sample is rained
+// into an open cylinder standing on the floor, settles, and the cylinder is lifted at a constant
+// speed until it clears the grains: the heap forms by the collapse of a settled column, without
+// the fall through a funnel (the "cylinder lifting" test of DEM calibration practice). It
+// separates the statics of the pile from the dynamics of the pour.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -80,6 +85,23 @@ void declare(ParameterHandler& prm) {
                "run stops with an error [s].");
   declare_real(prm, "gate_speed_m_s", 0.5, 1e-3, 1e2, "Speed at which the opened gate slides away [m/s].");
   prm.leave_subsection();
+  prm.enter_subsection("Heap");
+  declare_choice(prm, "method", "funnel", "funnel|lifted_cylinder",
+                 "funnel = the thesis' test: the sample runs through the funnel (section Funnel) onto "
+                 "the floor; lifted_cylinder = the sample is rained into an open cylinder on the floor "
+                 "(section Cylinder), settles, and the cylinder is lifted away (no funnel, no fall; "
+                 "Funnel/run_time_s then counts from the moment the cylinder clears the grains).");
+  prm.leave_subsection();
+  prm.enter_subsection("Cylinder");
+  declare_real(prm, "diameter_mm", 50, 1, 1e4, "Lifted cylinder: inner diameter [mm].");
+  declare_real(prm, "height_mm", 100, 1, 1e4,
+               "Lifted cylinder: height; the sample is rained into it in one release, from 1 mm above "
+               "the floor to 1 mm below its top [mm].");
+  declare_real(prm, "lift_time_s", 0.8, 1e-3, 1e4,
+               "Lifted cylinder: when the lift starts; the sample must be settled by then (rms speed "
+               "< 0.05 m/s), or the run stops with an error [s].");
+  declare_real(prm, "lift_speed_mm_s", 50, 1e-3, 1e5, "Lifted cylinder: lifting speed [mm/s].");
+  prm.leave_subsection();
   prm.enter_subsection("Fit");
   declare_int(prm, "sectors", 8, 1, 360, "Azimuthal sectors around the funnel axis.");
   declare_real(prm, "bin_mm", 0, 0, 1e3, "Radial bin width [mm]; 0 = the mean grain diameter.");
@@ -96,7 +118,7 @@ void declare(ParameterHandler& prm) {
   declare_grain_scene_controls(prm);
 }
 
-constexpr double gate_settled_rms_speed = 0.05;  // [m/s], the gate opens only on a settled sample
+constexpr double gate_settled_rms_speed = 0.05;  // [m/s], the gate opens (the cylinder lifts) only on a settled sample
 // The lowest sphere bottom while the gate is closed (the record that shows the gate held) is the
 // minimum over every 100th step and the step the gate opens, not a scan of all spheres each step.
 // A grain that got through or past the gate falls to the floor and stays below it, so a later
@@ -246,6 +268,15 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double gate_open = prm.get_double("gate_open_time_s");
   const double gate_speed = prm.get_double("gate_speed_m_s");
   prm.leave_subsection();
+  prm.enter_subsection("Heap");
+  const bool lifted = prm.get("method") == "lifted_cylinder";
+  prm.leave_subsection();
+  prm.enter_subsection("Cylinder");
+  const double r_cyl = 0.5e-3 * prm.get_double("diameter_mm");
+  const double h_cyl = 1e-3 * prm.get_double("height_mm");
+  const double lift_time = prm.get_double("lift_time_s");
+  const double lift_speed = 1e-3 * prm.get_double("lift_speed_mm_s");
+  prm.leave_subsection();
   prm.enter_subsection("Fit");
   const int sectors = int(prm.get_integer("sectors"));
   double bin = 1e-3 * prm.get_double("bin_mm");
@@ -266,11 +297,18 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::analysis::HeapProfileSettings cut;
   cut.sectors = sectors;
   cut.bin = bin;
-  cut.max_centre_z = z_out - b;
+  // Lifted cylinder: no funnel, every grain counts.
+  cut.max_centre_z = lifted ? std::numeric_limits<double>::infinity() : z_out - b;
   if (!only_from.empty()) return refit(prm, context, only_from, sample, cut, skirt);
   const OutputSettings out = read_output(prm, context);
   if (!(r_top > r_out))
     throw dem::InputError("Funnel/top_diameter_mm must be larger than Funnel/orifice_diameter_mm");
+  if (lifted && gate_open > 0)
+    throw dem::InputError("Funnel/gate_open_time_s: the gate belongs to the funnel; set it to 0 with Heap/method = lifted_cylinder");
+  if (lifted && per_release > 0)
+    throw dem::InputError("Funnel/grains_per_release: the lifted cylinder takes the sample in one release; set it to 0");
+  if (lifted && !rain)
+    throw dem::InputError("Funnel/feed_mode: the lifted cylinder is filled by the rain feed; set it to rain");
   double unused = 0;
   dem::SimulationSettings settings = read_time(prm, &unused);
   settings.contact = read_contact(prm);
@@ -284,23 +322,36 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const dem::Vec3 apex(0, 0, z_out - a_out);
   std::vector<dem::Wall> walls;
   walls.emplace_back("floor", dem::PlaneGeometry{dem::Vec3::Zero(), dem::Vec3::UnitZ()}, sample.wall_material);
-  walls.emplace_back("funnel", dem::ConeGeometry{apex, dem::Vec3::UnitZ(), half, a_out, a_top},
-                     sample.wall_material);
+  // The lifted cylinder, like the gate below: a constant-velocity wall is displaced by v t
+  // (absolute time), so its reference lies at -v t_lift and it starts displaced by +v t_lift.
+  if (lifted)
+    walls.emplace_back("cylinder",
+                       dem::CylinderGeometry{dem::Vec3(0, 0, -lift_speed * lift_time), dem::Vec3::UnitZ(), r_cyl, 0, h_cyl},
+                       sample.wall_material);
+  else
+    walls.emplace_back("funnel", dem::ConeGeometry{apex, dem::Vec3::UnitZ(), half, a_out, a_top},
+                       sample.wall_material);
+  const std::size_t container_wall = walls.size() - 1;
   const bool gated = gate_open > 0;
   const double z_top = apex.z() + a_top;
   // Layers: the inscribed radius of the cone at the insertion height must hold the layer sites.
   // Rain: the slot is a cylinder 1 mm above the funnel top, 1 mm inside its rim, so every grain
   // falls into the funnel.
-  const double slot_bottom = z_top + 1e-3;
+  // Lifted cylinder: the slot is the cylinder itself, 1 mm above the floor to 1 mm below its top.
+  const double slot_bottom = lifted ? 1e-3 : z_top + 1e-3;
+  const double slot_top = lifted ? h_cyl - 1e-3 : slot_bottom + slot_height;
   {
     dem::FeedArea inner;
     const double z_insert = z_top - 2 * b;
-    inner.radius = rain ? r_top - 1e-3 : (z_insert - apex.z()) * std::tan(half) - 0.5 * b;
+    inner.radius = lifted ? r_cyl - 1e-3 : rain ? r_top - 1e-3 : (z_insert - apex.z()) * std::tan(half) - 0.5 * b;
     if (inner.radius <= b)
-      throw dem::InputError("Funnel: the funnel top is too narrow for one grain; enlarge top_diameter_mm");
+      throw dem::InputError(lifted ? "Cylinder: too narrow for one grain; enlarge diameter_mm"
+                                   : "Funnel: the funnel top is too narrow for one grain; enlarge top_diameter_mm");
+    if (lifted && !(slot_top > slot_bottom + 2 * b))
+      throw dem::InputError("Cylinder: too low for one grain; raise height_mm");
     feeder = dem::GrainFeeder(sample.library, sample.grains, inner, seed);
   }
-  if (2 * feeder.max_bounding_radius() >= 2 * r_out)
+  if (!lifted && 2 * feeder.max_bounding_radius() >= 2 * r_out)
     throw dem::InputError(dem::cat("Funnel/orifice_diameter_mm = ", 2e3 * r_out,
                                    " mm is not wider than the largest grain (", 2e3 * b, " mm)"));
   // The gate: a square plate a tenth of the largest grain radius under the outlet, wider than the
@@ -321,7 +372,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::ParticleSystem system(sample.materials, density_scale);
   const double z_insert = z_top - 2 * b;
   auto release = [&]() {
-    return rain ? feeder.insert_rain(system, slot_bottom, slot_bottom + slot_height, 300, dem::Vec3::Zero(),
+    return rain ? feeder.insert_rain(system, slot_bottom, slot_top, 300, dem::Vec3::Zero(),
                                      per_release > 0 ? per_release : std::numeric_limits<std::size_t>::max())
                 : feeder.insert_layer(system, z_insert - b);
   };
@@ -337,9 +388,13 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const std::size_t first_release = release();
   record_release(first_release, 0);
   if (first_release == 0)
-    throw dem::InputError(dem::cat("Funnel: not one grain fits the release slot (slot_height_mm = ",
-                                   1e3 * slot_height, ", top_diameter_mm = ", 2e3 * r_top,
-                                   "); raise Funnel/slot_height_mm"));
+    throw dem::InputError(lifted ? std::string("Cylinder: not one grain fits in it; enlarge diameter_mm or height_mm")
+                                 : dem::cat("Funnel: not one grain fits the release slot (slot_height_mm = ",
+                                            1e3 * slot_height, ", top_diameter_mm = ", 2e3 * r_top,
+                                            "); raise Funnel/slot_height_mm"));
+  if (lifted && !feeder.done())
+    throw dem::InputError(dem::cat("Cylinder: only ", feeder.inserted(), " of ", feeder.size(),
+                                   " grains fit in one release; raise height_mm or diameter_mm"));
   // Time step and skin from all grains.
   {
     dem::ParticleSystem all(sample.materials, density_scale);
@@ -353,6 +408,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   }
   dem::Simulation sim(system, std::move(walls), settings);
   if (gated) sim.walls()[gate_wall].set_state(dem::Vec3(gate_speed * gate_open, 0, 0), 0, dem::Vec3::Zero(), 0);
+  if (lifted)
+    sim.walls()[container_wall].set_state(dem::Vec3(0, 0, lift_speed * lift_time), 0, dem::Vec3::Zero(), 0);
   sim.setup();
   const double dt = sim.settings().time_step;
   const std::size_t n_layers =
@@ -369,7 +426,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.record("time_step_s", dt);
 
   dir.start_phase("simulate");
-  const double t_end = (gated ? gate_open : interval * double(n_layers - 1)) + run_time;
+  // Lifted cylinder: t_end is first a bound (lifting the whole cylinder height), then, once the
+  // cylinder has cleared the grains, that time + run_time.
+  double t_end = lifted ? lift_time + (h_cyl + 2 * b) / lift_speed + run_time
+                        : (gated ? gate_open : interval * double(n_layers - 1)) + run_time;
   dem::io::Progress progress("repose", t_end, context.quiet);
   const bool log_lines = !context.quiet && !dem::io::Progress::stderr_is_terminal();
   double next_log = 0.1 * t_end;
@@ -378,6 +438,16 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // by two grains.
   enum class Gate { none, closed, opening, open } gate = gated ? Gate::closed : Gate::none;
   double lowest_while_closed = std::numeric_limits<double>::infinity(), gate_cleared = -1;
+  enum class Lift { none, waiting, lifting, done } lift = lifted ? Lift::waiting : Lift::none;
+  // Why the sample may not be released yet (the gate opened, the cylinder lifted): not all fed,
+  // or not settled; empty when it may.
+  auto not_ready = [&]() -> std::string {
+    const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
+    if (!feeder.done()) return dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains were fed");
+    if (!(v_rms < gate_settled_rms_speed))
+      return dem::cat("the grains are not settled (rms speed ", v_rms, " m/s >= ", gate_settled_rms_speed, " m/s)");
+    return {};
+  };
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
     if (gate == Gate::closed) {
@@ -387,11 +457,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
           lowest_while_closed = std::min(lowest_while_closed, system.spheres.position[i].z() - system.spheres.radius[i]);
       if (open_now) {
         const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
-        std::string why;
-        if (!feeder.done())
-          why = dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains were fed");
-        else if (!(v_rms < gate_settled_rms_speed))
-          why = dem::cat("the grains are not settled (rms speed ", v_rms, " m/s >= ", gate_settled_rms_speed, " m/s)");
+        const std::string why = not_ready();
         if (!why.empty()) {
           dir.fail("gate opening at " + std::to_string(gate_open) + " s: " + why);
           throw dem::SimulationError(dem::cat("repose: at Funnel/gate_open_time_s = ", gate_open, " s ", why,
@@ -416,6 +482,35 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       gate_cleared = sim.time();
       dir.record("gate_cleared_time_s", gate_cleared);
       gate = Gate::open;
+    }
+    if (lift == Lift::waiting && sim.time() >= lift_time - 0.5 * dt) {
+      const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
+      const std::string why = not_ready();
+      if (!why.empty()) {
+        dir.fail("cylinder lift at " + std::to_string(lift_time) + " s: " + why);
+        throw dem::SimulationError(dem::cat("repose: at Cylinder/lift_time_s = ", lift_time, " s ", why,
+                                            "; lift later"));
+      }
+      dem::io::Json rec = dem::io::Json::object();
+      rec.set("lift_time_s", lift_time);
+      rec.set("speed_m_s", lift_speed);
+      rec.set("diameter_mm", 2e3 * r_cyl);
+      rec.set("rms_speed_at_lift_m_s", v_rms);
+      rec.set("column_top_mm", 1e3 * dem::highest_sphere_top(system));
+      dir.record("cylinder", rec);
+      dem::WallMotion m;
+      m.kind = dem::WallMotion::Kind::constant_velocity;
+      m.velocity = dem::Vec3(0, 0, lift_speed);
+      sim.walls()[container_wall].motion() = m;
+      lift = Lift::lifting;
+    } else if (lift == Lift::lifting && sim.step_count() % lowest_bottom_sample_steps == 0 &&
+               sim.walls()[container_wall].displacement().z() - lift_speed * lift_time >
+                   dem::highest_sphere_top(system) + 2 * b) {
+      // The cylinder's bottom rim is two grain radii above every grain: it stops there.
+      sim.walls()[container_wall].motion() = dem::WallMotion{};
+      dir.record("cylinder_cleared_time_s", sim.time());
+      t_end = sim.time() + run_time;
+      lift = Lift::done;
     }
     if (!feeder.done() && sim.time() >= next_layer - 0.5 * dt &&
         dem::highest_sphere_top(system) < (rain ? slot_bottom : z_insert - 2 * b)) {
@@ -450,8 +545,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.start_phase("fit");
   const auto& s = system.spheres;
   double still_in_funnel = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (s.position[i].z() > z_out) still_in_funnel += 1;
+  if (!lifted)
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.position[i].z() > z_out) still_in_funnel += 1;
   const auto profile = dem::analysis::heap_profile(s.position, s.radius, cut);
   dir.start_phase("output");
   HeapFacts facts{double(system.n_clumps()), sample.materials.pair(0, 0).friction, still_in_funnel,
@@ -475,7 +571,8 @@ Command repose_command() {
           "the outlet until Funnel/gate_open_time_s), lets it run out and come to rest, and fits "
           "straight lines to the heap flank above the skirt of scattered grains in azimuthal "
           "sectors (summary.csv, fits.csv, profile.csv, spheres.vtu, run.json); Fit/only_from "
-          "refits a finished run's profile.csv.",
+          "refits a finished run's profile.csv. Heap/method = lifted_cylinder forms the heap "
+          "instead by lifting an open cylinder off a settled column (section Cylinder).",
           declare, run};
 }
 

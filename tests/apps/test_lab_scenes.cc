@@ -219,6 +219,52 @@ TEST(VerificationLabScenes, ReposeTrickleReleasesBatchesOverTheFeedTime) {
   fs::remove_all(out);
 }
 
+// Heap/method = lifted_cylinder: the column is released only once settled, the cylinder rises
+// at its set speed until its rim is above every grain, and the grains then lie on the floor,
+// spread beyond the cylinder's footprint and no higher than the settled column was.
+TEST(VerificationLabScenes, ReposeLiftedCylinderReleasesTheSettledColumn) {
+  const fs::path out = scratch() / "repose_lift";
+  fs::remove_all(out);
+  const std::string scene = " --set Sample/sample_mass_g=1.0 --set Shapes/spheres_per_clump=4"
+                            " --set Heap/method=lifted_cylinder --set Cylinder/diameter_mm=20"
+                            " --set Cylinder/height_mm=40 --set Cylinder/lift_speed_mm_s=100"
+                            " --set Funnel/run_time_s=0.2";
+  const Result r = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                         " --set Cylinder/lift_time_s=0.3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto number = [&](const std::string& key) { return run_json_number(out, key); };
+  EXPECT_LT(number("rms_speed_at_lift_m_s"), 0.05);
+  const double column_top = 1e-3 * number("column_top_mm"), cleared = number("cylinder_cleared_time_s");
+  EXPECT_GT(column_top, 0.004);  // a column of 24 grains of about 3.6 mm in a 20 mm cylinder
+  // Cleared once the rim (lifted by v (t - t_lift)) is above the grains: at least the column top.
+  EXPECT_GE(0.1 * (cleared - 0.3), column_top);
+  EXPECT_LT(0.1 * (cleared - 0.3), 0.040);  // and before it had lifted its own height
+  auto summary = csv_row(out / "summary.csv");
+  EXPECT_GE(summary["grains"], 20);
+  const auto reader = read_vtu(out / "spheres.vtu");
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  ASSERT_GE(grid->GetNumberOfPoints(), vtkIdType(4 * summary["grains"]));
+  double r_max = 0;
+  for (vtkIdType k = 0; k < grid->GetNumberOfPoints(); ++k) {
+    const double* x = grid->GetPoint(k);
+    EXPECT_GT(x[2], 0.0) << "sphere " << k;
+    EXPECT_LT(x[2], column_top) << "sphere " << k << " above the settled column";
+    r_max = std::max(r_max, std::hypot(x[0], x[1]));
+  }
+  EXPECT_GT(r_max, 0.010) << "the column did not spread beyond the cylinder";
+  fs::remove_all(out);
+  // Lifting before the column has settled is refused; the funnel's gate does not apply.
+  const Result early = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                             " --set Cylinder/lift_time_s=0.01");
+  EXPECT_EQ(early.code, 3) << early.err;
+  EXPECT_NE(early.err.find("lift_time_s"), std::string::npos) << early.err;
+  fs::remove_all(out);
+  const Result gate = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                            " --set Funnel/gate_open_time_s=0.5");
+  EXPECT_EQ(gate.code, 2) << gate.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
