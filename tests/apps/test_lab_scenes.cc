@@ -265,6 +265,81 @@ TEST(VerificationLabScenes, ReposeLiftedCylinderReleasesTheSettledColumn) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// anode tilt with a grain that can only slide: a flat clump of four equal spheres in a 2 x 2
+// square (radius r, centres at (+-r, +-r, 0)) lies on the plate on its four spheres; its centre is
+// r above the plate and at least r from every edge of its support square, so it tips only at
+// tan(theta) >= 1, and it cannot roll. On a plate turning at omega it slips where
+// tan(theta0) = mu_w; the scene then counts the slip once the grain has moved d = slip_distance
+// relative to the plate. In the plate frame, t after theta0, the grain accelerates down the slope
+// at a = g (sin theta - mu cos theta) = g sqrt(1 + mu^2) sin(omega t) (exact for Coulomb sliding),
+// ~ g c omega t with c = cos theta0 + mu sin theta0 = sqrt(1 + mu^2), so it has moved
+// g c omega t^3 / 6 and the measured angle is theta0 + omega t*, t* = (6 d / (g c omega))^(1/3)
+// (the next term of the series, s = g c (omega t - sin omega t) / omega^2, changes t* by a factor
+// 1 + (omega t*)^2 / 60: < 2e-4 here). The elastic creep of the tangential springs before the
+// slip, m g sin(theta) / k_t ~ 1e-8 m, is 1e-5 of d.
+namespace flat_clump {
+
+// The shape library folder <root>/-4+8/clumps.csv with the one flat 2 x 2 clump.
+fs::path write_library(const fs::path& root) {
+  const fs::path folder = root / "-4+8";
+  fs::create_directories(folder);
+  std::ofstream csv(folder / "clumps.csv");
+  csv << "shape,name,sphere,x_m,y_m,z_m,radius_m\n";
+  const double r = 0.5e-3;
+  int k = 0;
+  for (const double x : {-r, r})
+    for (const double y : {-r, r}) csv << "0,flat4,"<< k++ << ',' << x << ',' << y << ",0," << r << '\n';
+  return root;
+}
+
+// The tilt options of the tests with this grain (library: write_library's root).
+std::string scene(const fs::path& library) {
+  return " --set Shapes/library=directory --set Shapes/directory=" + library.string() +
+         " --set Sample/fraction=-4+8 --set Sample/sample_mass_g=0.1 --set Plate/side_mm=30"
+         " --set Plate/settle_time_s=0.1 --set Plate/tilt_rate_deg_s=60 --set Plate/max_angle_deg=40";
+}
+
+// theta0 + omega t* [deg] for friction mu, tilt rate [deg/s], slip distance [m].
+double slip_angle_deg(double mu, double rate_deg_s, double slip_distance_m, double g = 9.81) {
+  const double omega = rate_deg_s * M_PI / 180, c = std::sqrt(1 + mu * mu);
+  const double t = std::cbrt(6 * slip_distance_m / (g * c * omega));
+  return (std::atan(mu) + omega * t) * 180 / M_PI;
+}
+
+}  // namespace flat_clump
+
+// The tilt scene with that grain: 0.1 g of -4+8 (2 grains) on a 30 mm plate, 0.1 s of
+// settling, 60 deg/s, slip distance 1 mm. At that rate the lag omega t* is 4.9 deg (mu_w = 0.3)
+// and 4.9 deg (0.45), so the measured angle must match theta0 + omega t* and not the bare
+// atan(mu_w). Tolerance 0.3 deg: the neglected terms above are < 0.1 deg (centrifugal
+// omega^2 x < 0.013 m/s^2 for grains within 12 mm of the axis: tan(theta0) +- 0.0014, +-0.08 deg,
+// the sign set by the grain's side of the axis); the plate turns 60 deg/s x dt = 3e-4 deg per
+// step; the rest is the onset noise of a settled grain. 0.3 deg is 6 % of the lag: a criterion
+// without the lag, or with half or twice its distance (lag x 2^(-1/3), x 2^(1/3): -1.0 / +1.3 deg),
+// fails. Printed (session 9): slip 21.66 deg (expected 21.64) for 0.3, 29.09 deg (29.09) for 0.45;
+// the last grain 0.11 and 0.15 deg later.
+void check_flat_clump_slip(double mu) {
+  const fs::path library = flat_clump::write_library(scratch() / ("flat_clump_library_" + std::to_string(mu)));
+  const fs::path out = scratch() / ("tilt_flat_" + std::to_string(mu));
+  fs::remove_all(out);
+  const Result r = anode("tilt --quiet --out " + out.string() + reference_option() + flat_clump::scene(library) +
+                         " --set 'Wall material/friction=" + std::to_string(mu) + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto summary = csv_row(out / "summary.csv");
+  const double expected = flat_clump::slip_angle_deg(mu, 60, 1e-3);
+  const double bare = std::atan(mu) * 180 / M_PI;
+  ASSERT_GE(summary["grains"], 2) << mu;
+  EXPECT_NEAR(summary["slip_angle_deg"], expected, 0.3) << "mu_w = " << mu << ", atan(mu_w) = " << bare;
+  EXPECT_NEAR(summary["first_slip_deg"], expected, 0.3) << mu;  // every grain alike: it slides
+  EXPECT_NEAR(summary["last_slip_deg"], expected, 0.3) << mu;
+  EXPECT_GT(summary["slip_angle_deg"] - bare, 4.0) << mu;  // the lag is really there
+  fs::remove_all(out);
+  fs::remove_all(library);
+}
+
+TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu030) { check_flat_clump_slip(0.3); }
+TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu045) { check_flat_clump_slip(0.45); }
+
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
   fs::remove_all(out);
