@@ -93,11 +93,13 @@ void declare(ParameterHandler& prm) {
                  "Funnel/run_time_s then counts from the moment the cylinder clears the grains).");
   prm.leave_subsection();
   prm.enter_subsection("Cylinder");
-  declare_real(prm, "diameter_mm", 50, 1, 1e4, "Lifted cylinder: inner diameter [mm].");
-  declare_real(prm, "height_mm", 100, 1, 1e4,
+  declare_real(prm, "diameter_mm", 25, 1, 1e4,
+               "Lifted cylinder: inner diameter [mm]. The default makes 10 g of -4+8 a column about "
+               "30 mm (8 grains) high, taller than a 31 deg cone of the same bulk volume (17 mm).");
+  declare_real(prm, "height_mm", 150, 1, 1e4,
                "Lifted cylinder: height; the sample is rained into it in one release, from 1 mm above "
                "the floor to 1 mm below its top [mm].");
-  declare_real(prm, "lift_time_s", 0.8, 1e-3, 1e4,
+  declare_real(prm, "lift_time_s", 1.0, 1e-3, 1e4,
                "Lifted cylinder: when the lift starts; the sample must be settled by then (rms speed "
                "< 0.05 m/s), or the run stops with an error [s].");
   declare_real(prm, "lift_speed_mm_s", 50, 1e-3, 1e5, "Lifted cylinder: lifting speed [mm/s].");
