@@ -29,6 +29,8 @@ add_library(anode_cli STATIC
   voids/voids.cc
   compact/compact.cc
   penetrate/penetrate.cc
+  calibrate/calibrate.cc
+  calibrate/inversion.cc
 )
 target_link_libraries(anode_cli anode_app_common dem dem_geometry models fem coupling)
 deal_ii_setup_target(anode_cli)

@@ -9,6 +9,7 @@ Command vbd_command();
 Command vbd_predict_command();
 Command tilt_command();
 Command repose_command();
+Command calibrate_friction_command();
 Command fit_burgers_command();
 Command dsr_command();
 Command loop_command();
@@ -28,6 +29,7 @@ const std::vector<Command>& commands() {
       vbd_predict_command(),
       tilt_command(),
       repose_command(),
+      calibrate_friction_command(),
       fit_burgers_command(),
       dsr_command(),
       loop_command(),

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the `anode` binary as a user does (the path comes from ANODE_BINARY, which ctest sets) and
-// captures its exit code, stdout and stderr. Shared by the command-line tests in tests/apps.
+// captures its exit code, stdout and stderr; or runs the command line in-process (no start of
+// the binary). Shared by the command-line tests in tests/apps.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -8,8 +9,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "common/command.h"
 
 namespace anode_test {
 
@@ -43,6 +48,22 @@ inline Result run_anode(const std::string& args) {
   std::error_code ec;
   fs::remove_all(dir, ec);
   return r;
+}
+
+/// `anode ARGS...` in-process (no MPI: what the root process prints), its output captured.
+inline Result anode_in_process(const std::vector<std::string>& args) {
+  std::ostringstream out, err;
+  struct Capture {
+    std::streambuf *out, *err;
+    ~Capture() {
+      std::cout.rdbuf(out);
+      std::cerr.rdbuf(err);
+    }
+  } capture{std::cout.rdbuf(out.rdbuf()), std::cerr.rdbuf(err.rdbuf())};
+  std::vector<std::string> argv{"anode"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const int code = anode::run_command_line(argv, true);
+  return {code, out.str(), err.str()};
 }
 
 }  // namespace anode_test

@@ -41,21 +41,7 @@ std::string slurp(const fs::path& p) {
 using anode_test::Result;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
 
-/// `anode ARGS...` in-process (no MPI: what the root process prints), its output captured.
-Result anode_in_process(const std::vector<std::string>& args) {
-  std::ostringstream out, err;
-  struct Capture {
-    std::streambuf *out, *err;
-    ~Capture() {
-      std::cout.rdbuf(out);
-      std::cerr.rdbuf(err);
-    }
-  } capture{std::cout.rdbuf(out.rdbuf()), std::cerr.rdbuf(err.rdbuf())};
-  std::vector<std::string> argv{"anode"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  const int code = anode::run_command_line(argv, true);
-  return {code, out.str(), err.str()};
-}
+using anode_test::anode_in_process;
 
 std::vector<std::string> command_names() {
   const Result r = anode("--help");

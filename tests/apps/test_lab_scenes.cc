@@ -18,9 +18,12 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../scratch_dir.h"
 #include "anode_runner.h"
+#include "calibrate/inversion.h"
+#include "dem/core/error.h"
 
 namespace {
 
@@ -296,7 +299,8 @@ fs::path write_library(const fs::path& root) {
 std::string scene(const fs::path& library) {
   return " --set Shapes/library=directory --set Shapes/directory=" + library.string() +
          " --set Sample/fraction=-4+8 --set Sample/sample_mass_g=0.1 --set Plate/side_mm=30"
-         " --set Plate/settle_time_s=0.1 --set Plate/tilt_rate_deg_s=60 --set Plate/max_angle_deg=40";
+         " --set Plate/settle_time_s=0.1 --set Plate/tilt_rate_deg_s=60 --set Plate/max_angle_deg=40"
+         " --set Time/density_scale=10";
 }
 
 // theta0 + omega t* [deg] for friction mu, tilt rate [deg/s], slip distance [m].
@@ -309,15 +313,17 @@ double slip_angle_deg(double mu, double rate_deg_s, double slip_distance_m, doub
 }  // namespace flat_clump
 
 // The tilt scene with that grain: 0.1 g of -4+8 (2 grains) on a 30 mm plate, 0.1 s of
-// settling, 60 deg/s, slip distance 1 mm. At that rate the lag omega t* is 4.9 deg (mu_w = 0.3)
+// settling, 60 deg/s, slip distance 1 mm, masses x 10 (Time/density_scale: sliding on the plate
+// does not depend on the mass; the static overlap and the pre-slip creep grow to ~1e-7 m, still
+// 1e-4 of d; the time step grows x 3.2). At that rate the lag omega t* is 4.9 deg (mu_w = 0.3)
 // and 4.9 deg (0.45), so the measured angle must match theta0 + omega t* and not the bare
 // atan(mu_w). Tolerance 0.3 deg: the neglected terms above are < 0.1 deg (centrifugal
 // omega^2 x < 0.013 m/s^2 for grains within 12 mm of the axis: tan(theta0) +- 0.0014, +-0.08 deg,
 // the sign set by the grain's side of the axis); the plate turns 60 deg/s x dt = 3e-4 deg per
 // step; the rest is the onset noise of a settled grain. 0.3 deg is 6 % of the lag: a criterion
 // without the lag, or with half or twice its distance (lag x 2^(-1/3), x 2^(1/3): -1.0 / +1.3 deg),
-// fails. Printed (session 9): slip 21.66 deg (expected 21.64) for 0.3, 29.09 deg (29.09) for 0.45;
-// the last grain 0.11 and 0.15 deg later.
+// fails. Printed (session 9): slip 21.65 deg (expected 21.64) for 0.3, 29.09 deg (29.09) for 0.45;
+// the last grain 0.10 and 0.13 deg later (with real masses: 21.66 and 29.09 deg).
 void check_flat_clump_slip(double mu) {
   const fs::path library = flat_clump::write_library(scratch() / ("flat_clump_library_" + std::to_string(mu)));
   const fs::path out = scratch() / ("tilt_flat_" + std::to_string(mu));
@@ -339,6 +345,159 @@ void check_flat_clump_slip(double mu) {
 
 TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu030) { check_flat_clump_slip(0.3); }
 TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu045) { check_flat_clump_slip(0.45); }
+
+// calibrate/inversion.h: a known increasing function sampled on a grid is inverted within the
+// error of linear interpolation of its inverse; a non-monotone sample gets a non-decreasing fit
+// that keeps the mean; a target outside the fitted range is not reachable.
+TEST(UnitFrictionCalibration, InvertsASampledIncreasingFunctionWithinTheInterpolationError) {
+  // f(x) = exp(x) on x = 0, 0.1, ..., 1: the inverse g(y) = ln(y), |g''| = 1 / y^2; linear
+  // interpolation between the knots y_k, y_k+1 errs by at most (y_k+1 - y_k)^2 / 8 / y_k^2.
+  std::vector<double> x, y;
+  for (int k = 10; k >= 0; --k) {  // given in falling order: the fit sorts by x
+    x.push_back(0.1 * k);
+    y.push_back(std::exp(0.1 * k));
+  }
+  const anode::IncreasingFit fit = anode::fit_increasing(x, y);
+  ASSERT_EQ(fit.knot_x.size(), 11u);  // increasing already: nothing pooled
+  for (std::size_t k = 0; k < fit.x.size(); ++k) EXPECT_EQ(fit.fitted[k], fit.y[k]);
+  for (double target = 1.0; target <= std::exp(1.0); target += 0.0173) {
+    const anode::Inversion r = anode::invert(fit, target);
+    ASSERT_TRUE(r.reachable) << target;
+    const double lo = std::floor(10 * std::log(target)) / 10;
+    const double dy = std::exp(lo + 0.1) - std::exp(lo);
+    const double bound = dy * dy / 8 / (std::exp(lo) * std::exp(lo));
+    EXPECT_NEAR(r.value, std::log(target), bound + 1e-12) << target;
+  }
+  EXPECT_NEAR(anode::invert(fit, std::exp(0.5)).value, 0.5, 1e-12);  // a knot is exact
+}
+
+TEST(UnitFrictionCalibration, NonMonotoneSampleIsPooledIntoANonDecreasingFitWithTheSameMean) {
+  // Session 8's repose grid for rising rolling friction: 0.74, 9.73, 3.21, 7.27, 9.99 deg.
+  const std::vector<double> x = {0, 0.1, 0.2, 0.4, 0.8}, y = {0.74, 9.73, 3.21, 7.27, 9.99};
+  const anode::IncreasingFit fit = anode::fit_increasing(x, y);
+  double sum_y = 0, sum_fit = 0;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    sum_y += y[k];
+    sum_fit += fit.fitted[k];
+    if (k > 0) {
+      EXPECT_LE(fit.fitted[k - 1], fit.fitted[k]) << k;
+    }
+  }
+  EXPECT_NEAR(sum_fit, sum_y, 1e-12);  // the mean is kept
+  // Pool-adjacent-violators: 9.73 and 3.21 pool to their mean 6.47, the rest stays.
+  const std::vector<double> expected = {0.74, 6.47, 6.47, 7.27, 9.99};
+  for (std::size_t k = 0; k < y.size(); ++k) EXPECT_NEAR(fit.fitted[k], expected[k], 1e-12) << k;
+  ASSERT_EQ(fit.knot_x.size(), 4u);
+  EXPECT_NEAR(fit.knot_x[1], 0.15, 1e-12);  // the pooled point sits at the block's mean x
+  // 7 deg lies between the pooled point (0.15, 6.47) and (0.4, 7.27).
+  const anode::Inversion r = anode::invert(fit, 7.0);
+  ASSERT_TRUE(r.reachable);
+  EXPECT_NEAR(r.value, 0.15 + 0.25 * (7.0 - 6.47) / (7.27 - 6.47), 1e-12);
+  // Any violation pools: a falling sample is one block at its mean.
+  const anode::IncreasingFit falling = anode::fit_increasing({0.2, 0.3, 0.4}, {3, 2, 1});
+  ASSERT_EQ(falling.knot_y.size(), 1u);
+  EXPECT_EQ(falling.knot_y[0], 2.0);
+  EXPECT_TRUE(anode::invert(falling, 2.0).reachable);
+  EXPECT_FALSE(anode::invert(falling, 2.5).reachable);
+}
+
+TEST(UnitFrictionCalibration, TargetOutsideTheFittedRangeIsNotReachable) {
+  const anode::IncreasingFit fit = anode::fit_increasing({0.3, 0.45, 0.6}, {20, 25, 30});
+  for (const double target : {19.9, 30.1}) {
+    const anode::Inversion r = anode::invert(fit, target);
+    EXPECT_FALSE(r.reachable) << target;  // no extrapolation
+    EXPECT_EQ(r.figure_min, 20);
+    EXPECT_EQ(r.figure_max, 30);
+    EXPECT_EQ(r.x_min, 0.3);
+    EXPECT_EQ(r.x_max, 0.6);
+  }
+  EXPECT_TRUE(anode::invert(fit, 20).reachable);  // the ends are in
+  EXPECT_NEAR(anode::invert(fit, 30).value, 0.6, 1e-12);
+  EXPECT_THROW(anode::fit_increasing({0.3, 0.4}, {1}), dem::InputError);
+}
+
+// anode calibrate-friction, step A with the flat clump of the tilt tests: the target is the
+// analytic slip angle (with the lag) of mu_w = 0.45 at 60 deg/s, 29.09 deg, on the grid 0.3, 0.6
+// (two tilt runs, in-process). With exact figures the command returns the linear interpolation
+// of the analytic curve between the two grid points, mu_lin = 0.4588 (the curve is concave:
+// the interpolation error of the grid spacing 0.3 is mu_lin - 0.45 = 0.0088); the DEM figures
+// carry the 0.3 deg tolerance of the tilt test, which moves the result by 0.3 deg / slope
+// (slope of the chord: 14.1 deg per unit mu): 0.0064. So the calibrated mu_w lies within 0.0064
+// of mu_lin and within 0.0088 + 0.0064 = 0.015 of 0.45.
+TEST(VerificationFrictionCalibration, CalibratesTheWallFrictionFromTheSlipAngleOfAFlatClump) {
+  const fs::path library = flat_clump::write_library(scratch() / "flat_clump_library_calibrate");
+  const fs::path out = scratch() / "calibrate_tilt";
+  fs::remove_all(out);
+  const double target = flat_clump::slip_angle_deg(0.45, 60, 1e-3);
+  std::ostringstream t;
+  t.precision(10);
+  t << target;
+  std::string overrides = flat_clump::scene(library) + reference_option();
+  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
+  const Result r = anode("calibrate-friction --quiet --out " + out.string() + " --set Target/slip_angle_deg=" +
+                         t.str() + " --set Grid/wall_friction=0.3,0.6 --set 'Scenes/overrides=" + overrides + "'");
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const double lo = flat_clump::slip_angle_deg(0.3, 60, 1e-3), hi = flat_clump::slip_angle_deg(0.6, 60, 1e-3);
+  const double mu_lin = 0.3 + 0.3 * (target - lo) / (hi - lo);
+  const double noise = 0.3 / ((hi - lo) / 0.3);
+  auto result = csv_row(out / "result.csv");  // the numeric cells (text cells read as 0)
+  EXPECT_NE(anode_test::slurp_file(out / "result.csv").find(",yes,"), std::string::npos);
+  const double mu = result["calibrated_friction"];
+  EXPECT_NEAR(result["target_deg"], target, 1e-6);
+  EXPECT_NEAR(mu, mu_lin, noise + 1e-6);
+  EXPECT_NEAR(mu, 0.45, (mu_lin - 0.45) + noise + 1e-6);
+  EXPECT_NEAR(run_json_number(out, "calibrated_friction"), mu, 1e-6);
+  for (const char* sub : {"tilt_mu0.3", "tilt_mu0.6"}) {
+    EXPECT_TRUE(fs::exists(out / sub / "summary.csv")) << sub;
+    EXPECT_NE(anode_test::slurp_file(out / sub / "run.json").find("\"status\": \"complete\""), std::string::npos) << sub;
+  }
+  EXPECT_TRUE(fs::exists(out / "calibration.csv"));
+  EXPECT_NE(r.out.find("wall friction"), std::string::npos) << r.out;
+  fs::remove_all(out);
+  fs::remove_all(library);
+}
+
+// A slip angle that the grid cannot give (45 deg: the flat clump slides by 35.7 deg at mu_w = 0.6)
+// is not extrapolated: the outputs are written, reachable = no, and the exit code is 3 with the
+// span in the message.
+TEST(VerificationFrictionCalibration, UnreachableSlipAngleExitsThreeWithTheSpan) {
+  const fs::path library = flat_clump::write_library(scratch() / "flat_clump_library_unreachable");
+  const fs::path out = scratch() / "calibrate_unreachable";
+  fs::remove_all(out);
+  std::string overrides = flat_clump::scene(library) + reference_option();
+  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
+  const std::string scene = " --set Grid/wall_friction=0.3,0.6 --set 'Scenes/overrides=" + overrides + "'";
+  const Result r = anode("calibrate-friction --quiet --out " + out.string() + " --set Target/slip_angle_deg=45" + scene);
+  EXPECT_EQ(r.code, 3) << r.err << r.out;
+  EXPECT_NE(r.err.find("not reachable on this grid: angles span"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("over mu in [0.3, 0.6]"), std::string::npos) << r.err;
+  const std::string result = anode_test::slurp_file(out / "result.csv");
+  EXPECT_NE(result.find("\ntilt,45,,no,"), std::string::npos) << result;
+  EXPECT_TRUE(fs::exists(out / "calibration.csv"));
+  EXPECT_NE(anode_test::slurp_file(out / "run.json").find("\"status\": \"complete\""), std::string::npos);
+  fs::remove_all(out);
+  fs::remove_all(library);
+}
+
+// Bad input is refused before anything is written (exit 2, a message): nothing to calibrate, an
+// override that the tilt scene does not have, a grid of one value. In-process: no sub-run starts.
+TEST(UnitFrictionCalibration, BadInputIsRefusedBeforeWriting) {
+  const fs::path out = scratch() / "calibrate_bad";
+  fs::remove_all(out);
+  const std::vector<std::vector<std::string>> cases = {
+      {"--set", "Target/slip_angle_deg=0"},
+      {"--set", "Target/slip_angle_deg=30", "--set", "Scenes/overrides=Plate/no_such_entry=1"},
+      {"--set", "Target/slip_angle_deg=30", "--set", "Grid/wall_friction=0.3"},
+      {"--set", "Target/repose_angle_deg=31", "--set", "Grid/particle_friction=0.2,x"}};
+  for (const auto& bad : cases) {
+    std::vector<std::string> args = {"calibrate-friction", "--quiet", "--out", out.string()};
+    args.insert(args.end(), bad.begin(), bad.end());
+    const Result b = anode_test::anode_in_process(args);
+    EXPECT_EQ(b.code, 2) << bad.back() << ": " << b.err;
+    EXPECT_FALSE(b.err.empty()) << bad.back();
+    EXPECT_FALSE(fs::exists(out)) << bad.back();
+  }
+}
 
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   const fs::path out = scratch() / "vbd_bad";
