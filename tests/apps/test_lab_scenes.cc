@@ -479,6 +479,38 @@ TEST(VerificationFrictionCalibration, UnreachableSlipAngleExitsThreeWithTheSpan)
   fs::remove_all(library);
 }
 
+// Step B's plumbing on a tiny heap (0.3 g, 6 four-sphere grains, 0.3 s: far too small for an angle
+// of repose, so this checks the wiring only): without step A the repose runs get
+// Grid/repose_wall_friction as Wall material/friction and each grid value as Particle
+// material/friction, each in repose_mu<value>/, and calibration.csv and result.csv hold their lab
+// figures. Exit 0 or 3: whether the tiny heaps reach the target is not the point.
+TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFriction) {
+  const fs::path out = scratch() / "calibrate_repose";
+  fs::remove_all(out);
+  std::string overrides = reference_option() +
+                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.3 --set Shapes/spheres_per_clump=4";
+  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
+  const Result r = anode("calibrate-friction --quiet --out " + out.string() +
+                         " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab"
+                         " --set Grid/particle_friction=0.2,0.45 --set Grid/repose_wall_friction=0.5"
+                         " --set 'Scenes/overrides=" + overrides + "'");
+  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err << r.out;
+  const std::string calibration = anode_test::slurp_file(out / "calibration.csv");
+  for (const std::string mu : {"0.2", "0.45"}) {
+    const fs::path sub = out / ("repose_mu" + mu);
+    const std::string json = anode_test::slurp_file(sub / "run.json");
+    EXPECT_NE(json.find("\"status\": \"complete\""), std::string::npos) << sub;
+    const auto wall = json.find("\"Wall material\"");
+    ASSERT_NE(wall, std::string::npos) << sub;
+    EXPECT_EQ(json.find("\"friction\": \"0.5\"", wall), json.find("\"friction\"", wall)) << sub;
+    auto summary = csv_row(sub / "summary.csv");
+    EXPECT_NEAR(summary["friction"], std::atof(mu.c_str()), 1e-12) << sub;
+    EXPECT_NE(calibration.find("repose," + mu + ","), std::string::npos) << calibration;
+  }
+  EXPECT_NE(anode_test::slurp_file(out / "result.csv").find("\nrepose,20,"), std::string::npos);
+  fs::remove_all(out);
+}
+
 // Bad input is refused before anything is written (exit 2, a message): nothing to calibrate, an
 // override that the tilt scene does not have, a grid of one value. In-process: no sub-run starts.
 TEST(UnitFrictionCalibration, BadInputIsRefusedBeforeWriting) {
