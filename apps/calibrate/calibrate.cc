@@ -15,7 +15,8 @@
 // The sub-runs go through the same command line as `anode tilt ...` (anode::run_command_line,
 // in-process: no second MPI start, the same binary and version; their stdout goes to
 // <sub-run>/stdout.txt), with the user's scene file (Scenes/*_parameters), the common overrides
-// (Scenes/overrides) and then the grid value.
+// (Scenes/overrides), the scene's own (Scenes/tilt_overrides, Scenes/repose_overrides) and then
+// the grid value.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -104,6 +105,10 @@ void declare(ParameterHandler& prm) {
                "SECTION/ENTRY=VALUE overrides applied to both scenes after their file (as --set), "
                "separated by ';' (values may hold commas), e.g. 'Shapes/library=directory; "
                "Shapes/directory=meshes/coke; Random/seed=2'. The grid value is applied last.");
+  declare_text(prm, "tilt_overrides", "",
+               "Overrides for the tilt runs only (after Scenes/overrides), e.g. 'Plate/settle_time_s=1'.");
+  declare_text(prm, "repose_overrides", "",
+               "Overrides for the repose runs only (after Scenes/overrides), e.g. 'Funnel/run_time_s=1.5'.");
   prm.leave_subsection();
 }
 
@@ -113,7 +118,7 @@ const Command& find_command(const std::string& name) {
   throw std::logic_error("calibrate-friction: no command " + name);
 }
 
-/// The command line of one sub-run, checked (file, overrides and grid entry parse) by a dry
+/// The command line of one sub-run, checked (the file and the overrides parse) by a dry
 /// declare-read-override of the scene's own parameters before anything runs.
 std::vector<std::string> sub_run_arguments(const std::string& scene, const std::string& parameter_file,
                                            const std::vector<std::string>& overrides, bool quiet) {
@@ -126,7 +131,7 @@ std::vector<std::string> sub_run_arguments(const std::string& scene, const std::
     try {
       apply_override(prm, o);
     } catch (const dem::InputError& e) {
-      throw dem::InputError(dem::cat("Scenes/overrides (", scene, "): ", e.what()));
+      throw dem::InputError(dem::cat("Scenes/overrides or Scenes/", scene, "_overrides: ", e.what()));
     }
     args.insert(args.end(), {"--set", o});
   }
@@ -221,15 +226,18 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.leave_subsection();
   prm.enter_subsection("Scenes");
   const std::string tilt_file = prm.get("tilt_parameters"), repose_file = prm.get("repose_parameters");
-  const std::vector<std::string> overrides = split(prm.get("overrides"), ';');
+  std::vector<std::string> tilt_overrides = split(prm.get("overrides"), ';');
+  std::vector<std::string> repose_overrides = tilt_overrides;
+  for (const auto& o : split(prm.get("tilt_overrides"), ';')) tilt_overrides.push_back(o);
+  for (const auto& o : split(prm.get("repose_overrides"), ';')) repose_overrides.push_back(o);
   prm.leave_subsection();
   if (!do_tilt && !do_repose)
     throw dem::InputError("nothing to calibrate: set Target/slip_angle_deg and/or Target/repose_angle_deg > 0");
 
   // Every sub-run's command line is checked before the first one runs.
   std::vector<std::string> tilt_args, repose_args;
-  if (do_tilt) tilt_args = sub_run_arguments("tilt", tilt_file, overrides, context.quiet);
-  if (do_repose) repose_args = sub_run_arguments("repose", repose_file, overrides, context.quiet);
+  if (do_tilt) tilt_args = sub_run_arguments("tilt", tilt_file, tilt_overrides, context.quiet);
+  if (do_repose) repose_args = sub_run_arguments("repose", repose_file, repose_overrides, context.quiet);
 
   dem::io::RunDirectory dir(out, "calibrate-friction");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
