@@ -1,5 +1,5 @@
 // Verification of the time integration: rigid-body rotation, conservation laws, friction on an
-// incline, the static balance of a settled column, and rolling resistance (roll-out, slope,
+// incline and between clumps in a groove, the static balance of a settled column, and rolling resistance (roll-out, slope,
 // sphere-sphere, at-rest chatter).
 #include <gtest/gtest.h>
 
@@ -228,6 +228,80 @@ TEST(VerificationFriction, ClumpOnInclineSticksBelowAndSlidesAbove) {
     const real expected = 9.81 * (std::sin(th) - mu * std::cos(th));
     EXPECT_NEAR(a / expected, 1, 0.01) << theta;
   }
+}
+
+// Friction between clumps: a "log" of three spheres in a row lies in the groove of a raft of two
+// equal logs side by side (one clump, on a floor whose friction 1.0 holds it); then gravity is
+// tilted by theta along the logs. Each of the 6 sphere-sphere contacts has its normal 30 deg off
+// the vertical, so the normal forces sum to m g cos(theta) / cos(30 deg) and the top log is held
+// while tan(theta) < mu / cos(30 deg); above that it slides at g (sin(theta) - mu cos(theta) /
+// cos(30 deg)). The groove of spheres undulates along x with the period 2 r, so the acceleration
+// is measured over the first 2 ms of sliding (a few um), where the contact angles are those of
+// the start. Particle-particle friction of clumps with several contacts per pair, the path every
+// heap uses.
+real groove_acceleration(real theta_deg, real mu, real* displacement) {
+  test::Scene scene;
+  Material grain = linear_material(0.3, mu);
+  grain.normal_stiffness = 2e5;
+  grain.tangential_stiffness = 2e5;
+  scene.materials.add(grain);
+  Material floor = grain;
+  floor.name = "wall";
+  scene.materials.add(floor);
+  scene.materials.add_override(PairOverride{"grain", "wall", 1.0, {}, {}, {}, {}});
+  scene.finalize();
+  const real r = 1e-3;
+  const ClumpTemplate log =
+      ClumpTemplate::from_spheres({{Vec3(-2 * r, 0, 0), r}, {Vec3(0, 0, 0), r}, {Vec3(2 * r, 0, 0), r}}, 200);
+  // The groove: the two lower logs as one rigid raft (two logs side by side would roll apart).
+  std::vector<MemberSphere> raft_spheres;
+  for (const real y : {-r, r})
+    for (const real x : {-2 * r, 0.0, 2 * r}) raft_spheres.push_back({Vec3(x, y, 0), r});
+  const ClumpTemplate raft = ClumpTemplate::from_spheres(raft_spheres, 200);
+  scene.system->add_clump(raft, 0, Vec3(0, 0, r), Quat::Identity(), 0);  // touching: no launch
+  scene.system->add_clump(log, 0, Vec3(0, 0, r + std::sqrt(3.0) * r), Quat::Identity(), 0);
+  const auto make_walls = [] {
+    std::vector<Wall> walls;
+    walls.emplace_back("floor", PlaneGeometry{Vec3::Zero(), Vec3::UnitZ()}, 1);
+    return walls;
+  };
+  SimulationSettings s;
+  s.time_step = 4e-7;
+  {
+    Simulation settle(*scene.system, make_walls(), s);  // gravity straight down
+    settle.run(12500);  // 5 ms: the normal oscillation (period ~35 us) is damped out
+  }
+  const real th = theta_deg * pi / 180;
+  s.gravity = 9.81 * Vec3(std::sin(th), 0, -std::cos(th));
+  Simulation sim(*scene.system, make_walls(), s);
+  sim.run(1250);  // 0.5 ms: the tangential springs load (their period is ~35 us too)
+  const auto& c = scene.system->clumps;
+  const auto relative = [&]() { return c.position[1].x() - c.position[0].x(); };
+  const auto relative_v = [&]() { return c.velocity[1].x() - c.velocity[0].x(); };
+  const real x1 = relative(), v1 = relative_v(), t1 = sim.time();
+  sim.run(3750);  // 1.5 ms
+  *displacement = relative() - x1;
+  EXPECT_LT(c.velocity[0].norm(), 1e-6) << "the floor holds the raft";
+  return (relative_v() - v1) / (sim.time() - t1);
+}
+
+TEST(VerificationFriction, LogInAGrooveIsHeldBelowMuOverCos30AndSlidesAbove) {
+  const real mu = 0.4;  // held while tan(theta) < mu / cos(30 deg) = 0.462: theta < 24.8 deg
+  const real wedge = mu / std::cos(pi / 6);
+  real displacement = 0;
+  const real a_stick = groove_acceleration(22, mu, &displacement);  // tan 22 = 0.404 > mu: a wall would let it slide
+  EXPECT_LT(std::abs(a_stick), 1e-3 * 9.81);
+  EXPECT_LT(std::abs(displacement), 1e-9) << "held: no creep";
+  std::cout << "log in a groove, mu " << mu << ": at 22 deg held (a = " << a_stick << " m/s2, moved "
+            << displacement << " m)";
+  for (const real theta : {28.0, 35.0}) {
+    const real th = theta * pi / 180;
+    const real a = groove_acceleration(theta, mu, &displacement);
+    const real expected = 9.81 * (std::sin(th) - wedge * std::cos(th));
+    std::cout << "; at " << theta << " deg a / analytic " << a / expected;
+    EXPECT_NEAR(a / expected, 1, 0.01) << theta;
+  }
+  std::cout << '\n';
 }
 
 TEST(VerificationStatics, SettledColumnBasePressureEqualsWeight) {
