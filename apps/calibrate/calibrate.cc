@@ -243,18 +243,23 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
   dem::io::Json scenes = dem::io::Json::object();
   bool reachable = true;
-  if (do_tilt) {
-    dir.start_phase("tilt grid");
-    run_grid(tilt, tilt_args, out, {});
-    dir.end_phase();
-    reachable = tilt.fitted && tilt.inversion.reachable;
-    if (reachable) wall_friction = tilt.inversion.value;
-  }
-  if (do_repose && reachable) {
-    dir.start_phase("repose grid");
-    run_grid(repose, repose_args, out, {"Wall material/friction=" + number(wall_friction, 10)});
-    dir.end_phase();
-    reachable = repose.fitted && repose.inversion.reachable;
+  try {
+    if (do_tilt) {
+      dir.start_phase("tilt grid");
+      run_grid(tilt, tilt_args, out, {});
+      dir.end_phase();
+      reachable = tilt.fitted && tilt.inversion.reachable;
+      if (reachable) wall_friction = tilt.inversion.value;
+    }
+    if (do_repose && reachable) {
+      dir.start_phase("repose grid");
+      run_grid(repose, repose_args, out, {"Wall material/friction=" + number(wall_friction, 10)});
+      dir.end_phase();
+      reachable = repose.fitted && repose.inversion.reachable;
+    }
+  } catch (const std::exception& e) {
+    dir.fail(e.what());  // run.json says which sub-run failed; the finished sub-runs stay
+    throw;
   }
 
   dir.start_phase("output");

@@ -479,7 +479,7 @@ TEST(VerificationFrictionCalibration, UnreachableSlipAngleExitsThreeWithTheSpan)
   fs::remove_all(library);
 }
 
-// Step B's plumbing on a tiny heap (0.3 g, 6 four-sphere grains, 0.3 s: far too small for an angle
+// Step B's plumbing on a tiny heap (0.3 g, 6 four-sphere grains, 0.15 s: far too small for an angle
 // of repose, so this checks the wiring only): without step A the repose runs get
 // Grid/repose_wall_friction as Wall material/friction and each grid value as Particle
 // material/friction, each in repose_mu<value>/, and calibration.csv and result.csv hold their lab
@@ -488,7 +488,7 @@ TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFrict
   const fs::path out = scratch() / "calibrate_repose";
   fs::remove_all(out);
   std::string overrides = reference_option() +
-                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.3 --set Shapes/spheres_per_clump=4";
+                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.15 --set Shapes/spheres_per_clump=4";
   for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
   const Result r = anode("calibrate-friction --quiet --out " + out.string() +
                          " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab"
@@ -512,7 +512,8 @@ TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFrict
 }
 
 // Bad input is refused before anything is written (exit 2, a message): nothing to calibrate, an
-// override that the tilt scene does not have, a grid of one value. In-process: no sub-run starts.
+// override that the tilt scene does not have, a grid of one value, a grid value that is not a
+// number. In-process: no sub-run starts.
 TEST(UnitFrictionCalibration, BadInputIsRefusedBeforeWriting) {
   const fs::path out = scratch() / "calibrate_bad";
   fs::remove_all(out);
@@ -529,6 +530,16 @@ TEST(UnitFrictionCalibration, BadInputIsRefusedBeforeWriting) {
     EXPECT_FALSE(b.err.empty()) << bad.back();
     EXPECT_FALSE(fs::exists(out)) << bad.back();
   }
+  // A sub-run that fails at run time (no grain fits the feed area of a 5 mm plate) stops the
+  // calibration with its exit code, and run.json says "failed" and names the sub-run.
+  const Result failed = anode_test::anode_in_process(
+      {"calibrate-friction", "--quiet", "--out", out.string(), "--set", "Target/slip_angle_deg=30", "--set",
+       "Scenes/tilt_overrides=Plate/side_mm=5;Sample/reference_directory=" + std::string(ANODE_REFERENCE_DIR)});
+  EXPECT_EQ(failed.code, 2) << failed.err;
+  const std::string json = anode_test::slurp_file(out / "run.json");
+  EXPECT_NE(json.find("\"status\": \"failed\""), std::string::npos) << json;
+  EXPECT_NE(json.find("tilt sub-run at Wall material/friction = 0.3"), std::string::npos) << json;
+  fs::remove_all(out);
 }
 
 TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
