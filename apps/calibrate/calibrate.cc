@@ -121,7 +121,8 @@ const Command& find_command(const std::string& name) {
 /// The command line of one sub-run, checked (the file and the overrides parse) by a dry
 /// declare-read-override of the scene's own parameters before anything runs.
 std::vector<std::string> sub_run_arguments(const std::string& scene, const std::string& parameter_file,
-                                           const std::vector<std::string>& overrides, bool quiet) {
+                                           const std::vector<std::string>& overrides, bool quiet,
+                                           std::uint64_t* seed) {
   ParameterHandler prm;
   find_command(scene).declare_parameters(prm);
   if (!parameter_file.empty()) read_parameter_file(prm, parameter_file);
@@ -136,6 +137,9 @@ std::vector<std::string> sub_run_arguments(const std::string& scene, const std::
     args.insert(args.end(), {"--set", o});
   }
   if (quiet) args.push_back("--quiet");
+  prm.enter_subsection("Random");
+  *seed = std::uint64_t(prm.get_integer("seed"));  // the scene's seed, for run.json
+  prm.leave_subsection();
   return args;
 }
 
@@ -236,11 +240,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
 
   // Every sub-run's command line is checked before the first one runs.
   std::vector<std::string> tilt_args, repose_args;
-  if (do_tilt) tilt_args = sub_run_arguments("tilt", tilt_file, tilt_overrides, context.quiet);
-  if (do_repose) repose_args = sub_run_arguments("repose", repose_file, repose_overrides, context.quiet);
+  std::uint64_t tilt_seed = 0, repose_seed = 0;
+  if (do_tilt) tilt_args = sub_run_arguments("tilt", tilt_file, tilt_overrides, context.quiet, &tilt_seed);
+  if (do_repose) repose_args = sub_run_arguments("repose", repose_file, repose_overrides, context.quiet, &repose_seed);
 
   dem::io::RunDirectory dir(out, "calibrate-friction");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
+  dir.set_seed(do_tilt ? tilt_seed : repose_seed);  // Random/seed of the sub-runs (each run.json has its own)
+  if (do_tilt && do_repose) dir.record("repose_seed", repose_seed);
   dem::io::Json scenes = dem::io::Json::object();
   bool reachable = true;
   try {

@@ -447,6 +447,7 @@ TEST(VerificationFrictionCalibration, CalibratesTheWallFrictionFromTheSlipAngleO
   EXPECT_NEAR(mu, mu_lin, noise + 1e-6);
   EXPECT_NEAR(mu, 0.45, (mu_lin - 0.45) + noise + 1e-6);
   EXPECT_NEAR(run_json_number(out, "calibrated_friction"), mu, 1e-6);
+  EXPECT_EQ(run_json_number(out, "seed"), 1);  // the sub-runs' Random/seed (the default)
   for (const char* sub : {"tilt_mu0.3", "tilt_mu0.6"}) {
     EXPECT_TRUE(fs::exists(out / sub / "summary.csv")) << sub;
     EXPECT_NE(anode_test::slurp_file(out / sub / "run.json").find("\"status\": \"complete\""), std::string::npos) << sub;
