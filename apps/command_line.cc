@@ -5,7 +5,8 @@
 // singleton and some 200 shared libraries).
 //
 // Exit codes: 0 success, 1 internal error, 2 bad input (usage, parameters, scene),
-//             3 the simulation failed at run time (e.g. NaN), 4 partial result (see message).
+//             3 the simulation failed at run time (e.g. NaN) or a calibration target is not
+//             reachable (calibrate-friction), 4 partial result (see message).
 #include <iostream>
 #include <string>
 #include <vector>
@@ -31,7 +32,8 @@ void print_usage() {
   std::cout << "\nWithout PARAMETER_FILE a command runs on its embedded defaults (print them with\n"
                "--print-parameters). Units are SI unless the parameter name says otherwise\n"
                "(e.g. diameter_mm). Threads: OMP_NUM_THREADS; MPI commands: mpirun -np N anode ...\n"
-               "Exit codes: 0 ok, 1 internal error, 2 bad input, 3 simulation failed.\n";
+               "Exit codes: 0 ok, 1 internal error, 2 bad input, 3 simulation failed (or calibration\n"
+               "target not reachable).\n";
 }
 
 void print_command_help(const anode::Command& c) {
