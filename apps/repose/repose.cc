@@ -441,14 +441,26 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   enum class Gate { none, closed, opening, open } gate = gated ? Gate::closed : Gate::none;
   double lowest_while_closed = std::numeric_limits<double>::infinity(), gate_cleared = -1;
   enum class Lift { none, waiting, lifting, done } lift = lifted ? Lift::waiting : Lift::none;
-  // Why the sample may not be released yet (the gate opened, the cylinder lifted): not all fed,
-  // or not settled; empty when it may.
-  auto not_ready = [&]() -> std::string {
+  // The sample is released (the gate opens, the cylinder lifts) only once it is all fed and
+  // settled; otherwise the run stops, naming the event and its entry. Returns the rms speed.
+  auto check_release = [&](const char* event, const char* entry, double time, const char* advice) {
     const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
-    if (!feeder.done()) return dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains were fed");
-    if (!(v_rms < gate_settled_rms_speed))
-      return dem::cat("the grains are not settled (rms speed ", v_rms, " m/s >= ", gate_settled_rms_speed, " m/s)");
-    return {};
+    std::string why;
+    if (!feeder.done())
+      why = dem::cat("only ", feeder.inserted(), " of ", feeder.size(), " grains were fed");
+    else if (!(v_rms < gate_settled_rms_speed))
+      why = dem::cat("the grains are not settled (rms speed ", v_rms, " m/s >= ", gate_settled_rms_speed, " m/s)");
+    if (!why.empty()) {
+      dir.fail(std::string(event) + " at " + std::to_string(time) + " s: " + why);
+      throw dem::SimulationError(dem::cat("repose: at ", entry, " = ", time, " s ", why, "; ", advice));
+    }
+    return v_rms;
+  };
+  auto move_wall = [&](std::size_t wall, const dem::Vec3& velocity) {
+    dem::WallMotion m;
+    m.kind = dem::WallMotion::Kind::constant_velocity;
+    m.velocity = velocity;
+    sim.walls()[wall].motion() = m;
   };
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
@@ -458,13 +470,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
         for (std::size_t i = 0; i < system.spheres.size(); ++i)
           lowest_while_closed = std::min(lowest_while_closed, system.spheres.position[i].z() - system.spheres.radius[i]);
       if (open_now) {
-        const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
-        const std::string why = not_ready();
-        if (!why.empty()) {
-          dir.fail("gate opening at " + std::to_string(gate_open) + " s: " + why);
-          throw dem::SimulationError(dem::cat("repose: at Funnel/gate_open_time_s = ", gate_open, " s ", why,
-                                              "; open the gate later"));
-        }
+        const double v_rms = check_release("gate opening", "Funnel/gate_open_time_s", gate_open, "open the gate later");
         dem::io::Json rec = dem::io::Json::object();
         rec.set("open_time_s", gate_open);
         rec.set("speed_m_s", gate_speed);
@@ -472,10 +478,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
         rec.set("rms_speed_at_open_m_s", v_rms);
         rec.set("lowest_sphere_bottom_while_closed_mm", 1e3 * lowest_while_closed);
         dir.record("gate", rec);
-        dem::WallMotion m;
-        m.kind = dem::WallMotion::Kind::constant_velocity;
-        m.velocity = dem::Vec3(gate_speed, 0, 0);
-        sim.walls()[gate_wall].motion() = m;
+        move_wall(gate_wall, dem::Vec3(gate_speed, 0, 0));
         gate = Gate::opening;
       }
     } else if (gate == Gate::opening &&
@@ -486,13 +489,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       gate = Gate::open;
     }
     if (lift == Lift::waiting && sim.time() >= lift_time - 0.5 * dt) {
-      const double v_rms = std::sqrt(2 * system.kinetic_energy() / system.total_mass());
-      const std::string why = not_ready();
-      if (!why.empty()) {
-        dir.fail("cylinder lift at " + std::to_string(lift_time) + " s: " + why);
-        throw dem::SimulationError(dem::cat("repose: at Cylinder/lift_time_s = ", lift_time, " s ", why,
-                                            "; lift later"));
-      }
+      const double v_rms = check_release("cylinder lift", "Cylinder/lift_time_s", lift_time, "lift later");
       dem::io::Json rec = dem::io::Json::object();
       rec.set("lift_time_s", lift_time);
       rec.set("speed_m_s", lift_speed);
@@ -500,10 +497,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       rec.set("rms_speed_at_lift_m_s", v_rms);
       rec.set("column_top_mm", 1e3 * dem::highest_sphere_top(system));
       dir.record("cylinder", rec);
-      dem::WallMotion m;
-      m.kind = dem::WallMotion::Kind::constant_velocity;
-      m.velocity = dem::Vec3(0, 0, lift_speed);
-      sim.walls()[container_wall].motion() = m;
+      move_wall(container_wall, dem::Vec3(0, 0, lift_speed));
       lift = Lift::lifting;
     } else if (lift == Lift::lifting && sim.step_count() % lowest_bottom_sample_steps == 0 &&
                sim.walls()[container_wall].displacement().z() - lift_speed * lift_time >

@@ -188,13 +188,19 @@ TEST(VerificationLocalDamping, ThrownBodiesRiseAtOnePlusAlphaGAndFallAtOneMinusA
   EXPECT_LT((scene.system->clumps.angular_momentum[0] - l0).norm(), 1e-12 * l0.norm());
 }
 
-// A clump of three spheres in a row, lying on a floor under gravity tilted by theta.
-real incline_acceleration(real theta_deg, real mu, real* displacement) {
-  test::Scene scene;
+// The grain of the friction tests: stiff enough that the elastic creep is far below the
+// displacements asserted.
+Material friction_material(real mu) {
   Material m = linear_material(0.3, mu);
   m.normal_stiffness = 2e5;
   m.tangential_stiffness = 2e5;
-  scene.materials.add(m);
+  return m;
+}
+
+// A clump of three spheres in a row, lying on a floor under gravity tilted by theta.
+real incline_acceleration(real theta_deg, real mu, real* displacement) {
+  test::Scene scene;
+  scene.materials.add(friction_material(mu));
   scene.finalize();
   const real r = 1e-3;
   const ClumpTemplate block =
@@ -241,9 +247,7 @@ TEST(VerificationFriction, ClumpOnInclineSticksBelowAndSlidesAbove) {
 // heap uses.
 real groove_acceleration(real theta_deg, real mu, real* displacement) {
   test::Scene scene;
-  Material grain = linear_material(0.3, mu);
-  grain.normal_stiffness = 2e5;
-  grain.tangential_stiffness = 2e5;
+  const Material grain = friction_material(mu);
   scene.materials.add(grain);
   Material floor = grain;
   floor.name = "wall";
