@@ -7,7 +7,11 @@
 //     <out>/tilt_mu<value>/, its slip angle read from summary.csv;
 //   step B (Target/repose_angle_deg > 0): `anode repose` at each Grid/particle_friction value with
 //     Wall material/friction = step A's result (or Grid/repose_wall_friction without step A), in
-//     <out>/repose_mu<value>/, its angle (flank fit or lab estimate) read from summary.csv;
+//     <out>/repose_mu<value>/, its angle (flank fit or lab estimate) read from summary.csv; or,
+//     with Grid/repose_varies = rolling_friction, at each Grid/rolling_friction value mu_r (the
+//     rolling torque switched on, the same mu_r for particle-particle and particle-wall contacts)
+//     with the particle friction of the scene kept, in <out>/repose_mur<value>/: the calibration of
+//     a missing rolling resistance on the measured angle with the thesis' mu kept (session 11);
 // each grid is fitted by an increasing function (isotonic regression, calibrate/inversion.h) and
 // inverted at the target. A target outside the fitted range is "not reachable on this grid"
 // (no extrapolation): the outputs are written and the exit code is 3.
@@ -99,6 +103,14 @@ void declare(ParameterHandler& prm) {
                "Step B: Particle material/friction values of the repose runs (comma-separated, >= 2).");
   declare_real(prm, "repose_wall_friction", 0.45, 0, 10,
                "Step B without step A: the Wall material/friction of the repose runs.");
+  declare_choice(prm, "repose_varies", "particle_friction", "particle_friction|rolling_friction",
+                 "What step B varies: particle_friction = Particle material/friction over "
+                 "Grid/particle_friction (the thesis' calibration); rolling_friction = the rolling "
+                 "torque mu_r over Grid/rolling_friction (Contact/rolling_resistance on, the same mu_r "
+                 "in Particle material and Wall material), the particle friction of the scene kept.");
+  declare_text(prm, "rolling_friction", "0.2,0.4,0.8",
+               "Step B with repose_varies = rolling_friction: the mu_r values of the repose runs "
+               "(comma-separated, >= 2).");
   prm.leave_subsection();
   prm.enter_subsection("Scenes");
   declare_text(prm, "tilt_parameters", "",
@@ -150,6 +162,9 @@ std::vector<std::string> sub_run_arguments(const std::string& scene, const std::
 struct Step {
   std::string name;      ///< "tilt" or "repose"
   std::string entry;     ///< the varied entry, "Wall material/friction"
+  std::vector<std::string> also_set;  ///< further entries set to the grid value (mu_r: the wall's too)
+  std::vector<std::string> switches;  ///< fixed settings that the varied entry needs
+  std::string folder = "_mu";         ///< sub-run folder: <name><folder><value>
   std::string column;    ///< the summary.csv column read
   double target = 0;
   std::vector<double> grid;
@@ -164,11 +179,13 @@ struct Step {
 void run_grid(Step& step, const std::vector<std::string>& base_args, const fs::path& out,
               const std::vector<std::string>& extra_sets) {
   for (const double mu : step.grid) {
-    const fs::path sub = out / (step.name + "_mu" + number(mu));
+    const fs::path sub = out / (step.name + step.folder + number(mu));
     std::vector<std::string> args = base_args;
     args.insert(args.end(), {"--out", sub.string()});
     for (const auto& s : extra_sets) args.insert(args.end(), {"--set", s});
+    for (const auto& s : step.switches) args.insert(args.end(), {"--set", s});
     args.insert(args.end(), {"--set", step.entry + "=" + number(mu, 10)});
+    for (const auto& e : step.also_set) args.insert(args.end(), {"--set", e + "=" + number(mu, 10)});
     std::ostringstream captured;
     std::streambuf* saved = std::cout.rdbuf(captured.rdbuf());
     int code = 1;
@@ -208,7 +225,8 @@ void run_grid(Step& step, const std::vector<std::string>& base_args, const fs::p
 std::string range_text(const Step& s) {
   if (!s.fitted) return dem::cat("no ", s.name, " run measured an angle");
   return dem::cat("angles span ", number(s.inversion.figure_min, 4), "..", number(s.inversion.figure_max, 4),
-                  " deg over mu in [", number(s.inversion.x_min, 4), ", ", number(s.inversion.x_max, 4), "]");
+                  " deg over ", s.entry == "Particle material/rolling_friction" ? "mu_r" : "mu", " in [",
+                  number(s.inversion.x_min, 4), ", ", number(s.inversion.x_max, 4), "]");
 }
 
 int run(ParameterHandler& prm, const CommandContext& context) {
@@ -230,7 +248,16 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.enter_subsection("Grid");
   const bool do_tilt = tilt.target > 0, do_repose = repose.target > 0;
   if (do_tilt) tilt.grid = friction_list("Grid/wall_friction", prm.get("wall_friction"));
-  if (do_repose) repose.grid = friction_list("Grid/particle_friction", prm.get("particle_friction"));
+  const bool rolling = prm.get("repose_varies") == "rolling_friction";
+  if (do_repose && rolling) {
+    repose.grid = friction_list("Grid/rolling_friction", prm.get("rolling_friction"));
+    repose.entry = "Particle material/rolling_friction";
+    repose.also_set = {"Wall material/rolling_friction"};
+    repose.switches = {"Contact/rolling_resistance=true"};
+    repose.folder = "_mur";
+  } else if (do_repose) {
+    repose.grid = friction_list("Grid/particle_friction", prm.get("particle_friction"));
+  }
   double wall_friction = prm.get_double("repose_wall_friction");
   prm.leave_subsection();
   prm.enter_subsection("Scenes");
@@ -275,9 +302,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   }
 
   dir.start_phase("output");
-  dem::io::CsvTable calibration({"scene", "friction", "figure_deg", "fitted_deg"});
+  // "friction" holds the varied coefficient, "parameter" names it (the entry the grid set).
+  dem::io::CsvTable calibration({"scene", "friction", "figure_deg", "fitted_deg", "parameter"});
   dem::io::CsvTable result({"scene", "target_deg", "calibrated_friction", "reachable", "fitted_min_deg",
-                            "fitted_max_deg", "friction_min", "friction_max", "wall_friction"});
+                            "fitted_max_deg", "friction_min", "friction_max", "wall_friction", "parameter"});
   std::ostringstream line, unreachable;
   line << "anode calibrate-friction:";
   for (const Step* s : {&tilt, &repose}) {
@@ -287,7 +315,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       if (s->fitted)
         for (std::size_t j = 0; j < s->fit.x.size(); ++j)
           if (s->fit.x[j] == s->grid[k]) fitted = number(s->fit.fitted[j], 8);
-      calibration.add_row({s->name, number(s->grid[k], 10), number(s->figure[k], 8), fitted}, {});
+      calibration.add_row({s->name, number(s->grid[k], 10), number(s->figure[k], 8), fitted, s->entry}, {});
     }
     const bool ok = s->fitted && s->inversion.reachable;
     const bool ran = !s->figure.empty();
@@ -295,17 +323,20 @@ int run(ParameterHandler& prm, const CommandContext& context) {
                     ran ? (ok ? "yes" : "no") : "not run",
                     s->fitted ? number(s->inversion.figure_min, 8) : "", s->fitted ? number(s->inversion.figure_max, 8) : "",
                     s->fitted ? number(s->inversion.x_min, 8) : "", s->fitted ? number(s->inversion.x_max, 8) : "",
-                    s->name == "repose" ? number(wall_friction, 8) : ""},
+                    s->name == "repose" ? number(wall_friction, 8) : "", s->entry},
                    {});
     dem::io::Json j = dem::io::Json::object();
     j.set("target_deg", s->target);
     j.set("figure", s->column);
+    j.set("varied", s->entry);
     j.set("ran", ran);
     j.set("reachable", ok);
     if (ok) j.set("calibrated_friction", s->inversion.value);
     scenes.set(s->name, j);
     const std::string what = s->name == "tilt" ? "slip angle" : "repose angle";
-    const std::string friction = s->name == "tilt" ? "wall friction" : "particle friction";
+    const std::string friction = s->name == "tilt"                              ? "wall friction"
+                                 : s->entry == "Particle material/friction" ? "particle friction"
+                                                                             : "rolling friction mu_r";
     if (!ran)
       line << " " << what << " " << number(s->target, 4) << " deg: not run (step A not reachable);";
     else if (ok)
@@ -343,7 +374,9 @@ Command calibrate_friction_command() {
           "Step A: runs `anode tilt` over Grid/wall_friction and finds the particle-wall friction "
           "whose slip angle is Target/slip_angle_deg; step B: runs `anode repose` over "
           "Grid/particle_friction (with step A's wall friction) and finds the particle friction "
-          "whose angle of repose is Target/repose_angle_deg. Each grid is fitted by an increasing "
+          "whose angle of repose is Target/repose_angle_deg (or, with Grid/repose_varies = "
+          "rolling_friction, the rolling friction mu_r over Grid/rolling_friction at the scene's "
+          "particle friction). Each grid is fitted by an increasing "
           "function (isotonic regression) and interpolated linearly; a target outside the fitted "
           "range is reported as not reachable (exit code 3), never extrapolated. Writes "
           "calibration.csv, result.csv, run.json and one folder per sub-run.",

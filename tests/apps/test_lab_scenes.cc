@@ -569,6 +569,46 @@ TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFrict
   fs::remove_all(out);
 }
 
+// Step B with Grid/repose_varies = rolling_friction (session 11) on the same tiny heap: each repose
+// run gets the rolling torque switched on and the grid value as mu_r for particle-particle and
+// particle-wall contacts alike, keeps the scene's particle friction (0.27, the thesis' value), runs
+// in repose_mur<value>/, and calibration.csv and result.csv name the varied entry.
+TEST(VerificationFrictionCalibration, ReposeStepCanVaryTheRollingFrictionAtAFixedParticleFriction) {
+  const fs::path out = scratch() / "calibrate_rolling";
+  fs::remove_all(out);
+  std::string overrides = reference_option() +
+                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.15 --set Shapes/spheres_per_clump=4"
+                          " --set Particle material/friction=0.27";
+  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
+  const Result r = anode("calibrate-friction --quiet --out " + out.string() +
+                         " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab"
+                         " --set Grid/repose_varies=rolling_friction --set Grid/rolling_friction=0.1,0.6"
+                         " --set 'Scenes/overrides=" + overrides + "'");
+  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err << r.out;
+  const std::string calibration = anode_test::slurp_file(out / "calibration.csv");
+  for (const std::string mu_r : {"0.1", "0.6"}) {
+    const fs::path sub = out / ("repose_mur" + mu_r);
+    const std::string json = anode_test::slurp_file(sub / "run.json");
+    EXPECT_NE(json.find("\"status\": \"complete\""), std::string::npos) << sub;
+    EXPECT_NE(json.find("\"rolling_resistance\": \"true\""), std::string::npos) << sub;
+    for (const std::string section : {"\"Particle material\"", "\"Wall material\""}) {
+      const auto at = json.find(section);
+      ASSERT_NE(at, std::string::npos) << sub << " " << section;
+      EXPECT_EQ(json.find("\"rolling_friction\": \"" + mu_r + "\"", at), json.find("\"rolling_friction\"", at))
+          << sub << " " << section;
+    }
+    auto summary = csv_row(sub / "summary.csv");
+    EXPECT_NEAR(summary["friction"], 0.27, 1e-12) << sub;  // the particle friction is kept
+    EXPECT_NE(calibration.find("repose," + mu_r + ","), std::string::npos) << calibration;
+  }
+  EXPECT_NE(calibration.find(",Particle material/rolling_friction\n"), std::string::npos) << calibration;
+  EXPECT_FALSE(fs::exists(out / "repose_mu0.1"));
+  const std::string result = anode_test::slurp_file(out / "result.csv");
+  EXPECT_NE(result.find("\nrepose,20,"), std::string::npos) << result;
+  EXPECT_NE(result.find(",Particle material/rolling_friction\n"), std::string::npos) << result;
+  fs::remove_all(out);
+}
+
 // Bad input is refused before anything is written (exit 2, a message): nothing to calibrate, an
 // override that the tilt scene does not have, a grid of one value, a grid value that is not a
 // number. In-process: no sub-run starts.
