@@ -23,6 +23,7 @@ void print_usage() {
             << "): DEM + FEM virtual laboratory for carbon anode raw materials\n\n"
             << "usage: anode <command> [PARAMETER_FILE] [--out DIR] [--set SECTION/ENTRY=VALUE]... "
                "[--quiet]\n"
+            << "       anode <command> [PARAMETER_FILE] [--set SECTION/ENTRY=VALUE]... --check\n"
             << "       anode <command> --help | --print-parameters [prm|json]\n"
             << "       anode --help | --version\n\n"
             << "commands:\n";
@@ -45,6 +46,8 @@ void print_command_help(const anode::Command& c) {
             << "options:\n"
             << "  --out DIR        output directory (overrides 'Output/directory')\n"
             << "  --set S/E=V      override one parameter after reading the file\n"
+            << "  --check          read the file and the overrides, report the first bad entry\n"
+            << "                   (file:line) and exit (0 = they parse); nothing runs or is written\n"
             << "  --quiet          no progress line\n";
 }
 
@@ -77,6 +80,7 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
   anode::CommandContext context;
   context.argv = argv;
   std::vector<std::string> overrides;
+  bool check_only = false;  // --check: parse the input, run nothing (before a long run)
   try {
     dealii::ParameterHandler prm;
     command->declare_parameters(prm);
@@ -105,6 +109,8 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
         overrides.push_back(args[k]);
       } else if (a == "--quiet" || a == "-q") {
         context.quiet = true;
+      } else if (a == "--check") {
+        check_only = true;
       } else if (!a.empty() && a[0] == '-') {
         throw dem::InputError("unknown option '" + a + "' (see anode " + command->name + " --help)");
       } else if (context.parameter_file.empty()) {
@@ -116,6 +122,16 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
     }
     if (!context.parameter_file.empty()) anode::read_parameter_file(prm, context.parameter_file);
     for (const auto& o : overrides) anode::apply_override(prm, o);
+    if (check_only) {
+      // Entries, patterns and ranges are checked by the parse; what only the scene can tell (a
+      // recipe the table lacks, a mesh folder that is missing) is checked when it runs.
+      if (root)
+        std::cout << "anode " << command->name << ": "
+                  << (context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file)
+                  << (overrides.empty() ? std::string() : " with " + std::to_string(overrides.size()) + " override(s)")
+                  << ": the parameters parse\n";
+      return 0;
+    }
     try {
       return command->run(prm, context);
     } catch (const dem::InputError& e) {

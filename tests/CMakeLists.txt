@@ -66,7 +66,8 @@ anode_test_executable(apps_tests RUNS_ANODE
     apps/test_study_cli.cc
     apps/test_vbd_predict_cli.cc
   LIBRARIES dem models anode_cli VTK::IOXML VTK::CommonCore VTK::CommonDataModel)
-target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}")
+target_compile_definitions(apps_tests PRIVATE ANODE_REFERENCE_DIR="${ANODE_REFERENCE_DIR}"
+                           ANODE_EXAMPLES_DIR="${CMAKE_SOURCE_DIR}/examples")
 # test_study_cli: the HDF5 C API, to make a state.h5 as written before the study stored its cell.
 target_include_directories(apps_tests SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(apps_tests PRIVATE ${HDF5_C_LIBRARIES})

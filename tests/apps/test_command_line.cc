@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -107,6 +108,53 @@ TEST(UnitCommandLine, HelpListsCommandsAndEachHasHelpAndTemplate) {
   EXPECT_EQ(two_words.code, 0);
   EXPECT_NE(two_words.out.find("usage: anode shapes-generate"), std::string::npos);
   EXPECT_EQ(anode_in_process({"no-such-command"}).code, 2);
+}
+
+// The examples are what a new user runs first, so they must not rot as entries are renamed:
+// every parameter file under examples/ (data folders of `anode loop` aside) is listed in
+// examples/README.md with its command, and `anode <command> <file> --check` accepts it. The
+// check itself must fail on a bad entry (exit 2, file:line) and must not run or write anything.
+TEST(UnitCommandLine, EveryExampleIsListedAndItsParametersParse) {
+  const fs::path examples = ANODE_EXAMPLES_DIR;
+  std::map<std::string, std::string> listed;  // file (relative to examples/) -> command
+  std::istringstream readme(anode_test::slurp_file(examples / "README.md"));
+  const std::regex row("^\\| `([^`]+\\.(prm|json))` \\| `([a-z-]+)` \\|");
+  for (std::string line; std::getline(readme, line);) {
+    std::smatch m;
+    if (std::regex_search(line, m, row)) listed[m[1].str()] = m[3].str();
+  }
+  std::size_t checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(examples)) {
+    const fs::path rel = fs::relative(entry.path(), examples);
+    if (!entry.is_regular_file() || *rel.begin() == "loop") continue;  // loop/: datasets, not parameters
+    const std::string ext = rel.extension().string();
+    if (ext != ".prm" && ext != ".json") continue;
+    const auto it = listed.find(rel.generic_string());
+    ASSERT_NE(it, listed.end()) << rel << " is not listed in examples/README.md";
+    const Result r = anode_in_process({it->second, entry.path().string(), "--check"});
+    EXPECT_EQ(r.code, 0) << rel << " (" << it->second << "): " << r.err;
+    EXPECT_NE(r.out.find("the parameters parse"), std::string::npos) << rel << ": " << r.out;
+    ++checked;
+  }
+  EXPECT_EQ(checked, listed.size()) << "examples/README.md lists a file that does not exist";
+  EXPECT_GE(checked, 13u);
+  // A bad entry: exit 2, file:line, and --check writes nothing even with --out.
+  const fs::path dir = scratch() / "check_examples";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream bad(dir / "bad.prm");
+    bad << "subsection Output\n  set directory = " << (dir / "out").string() << "\nend\nsubsection Vibration\n"
+        << "  set frequency_Hz = sixty\nend\n";
+  }
+  const Result bad = anode_in_process({"vbd", (dir / "bad.prm").string(), "--check"});
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.err.find((dir / "bad.prm").string() + ":5:"), std::string::npos) << bad.err;
+  const Result good = anode_in_process({"vbd", "--check", "--out", (dir / "out2").string()});
+  EXPECT_EQ(good.code, 0) << good.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_FALSE(fs::exists(dir / "out2"));
+  fs::remove_all(dir);
 }
 
 // A malformed file must give one line naming the file and the entry, exit code 2, and leave
