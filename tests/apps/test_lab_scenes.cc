@@ -537,22 +537,29 @@ TEST(VerificationFrictionCalibration, UnreachableSlipAngleExitsThreeWithTheSpan)
   fs::remove_all(library);
 }
 
+/// Step B of calibrate-friction on the tiny heap (0.3 g of four-sphere grains, 0.15 s), lab
+/// figure, target 20 deg: `grid` are the Grid settings, `scene` further `--set` overrides of the
+/// repose runs. Exit 0 or 3: whether the tiny heaps reach the target is not the point.
+void run_tiny_repose_calibration(const fs::path& out, const std::string& grid, const std::string& scene = "") {
+  fs::remove_all(out);
+  std::string overrides = reference_option() +
+                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.15 --set Shapes/spheres_per_clump=4" +
+                          scene;
+  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
+  const Result r = anode("calibrate-friction --quiet --out " + out.string() +
+                         " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab " + grid +
+                         " --set 'Scenes/overrides=" + overrides + "'");
+  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err << r.out;
+}
+
 // Step B's plumbing on a tiny heap (0.3 g, 6 four-sphere grains, 0.15 s: far too small for an angle
 // of repose, so this checks the wiring only): without step A the repose runs get
 // Grid/repose_wall_friction as Wall material/friction and each grid value as Particle
 // material/friction, each in repose_mu<value>/, and calibration.csv and result.csv hold their lab
-// figures. Exit 0 or 3: whether the tiny heaps reach the target is not the point.
+// figures.
 TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFriction) {
   const fs::path out = scratch() / "calibrate_repose";
-  fs::remove_all(out);
-  std::string overrides = reference_option() +
-                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.15 --set Shapes/spheres_per_clump=4";
-  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
-  const Result r = anode("calibrate-friction --quiet --out " + out.string() +
-                         " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab"
-                         " --set Grid/particle_friction=0.2,0.45 --set Grid/repose_wall_friction=0.5"
-                         " --set 'Scenes/overrides=" + overrides + "'");
-  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err << r.out;
+  run_tiny_repose_calibration(out, "--set Grid/particle_friction=0.2,0.45 --set Grid/repose_wall_friction=0.5");
   const std::string calibration = anode_test::slurp_file(out / "calibration.csv");
   for (const std::string mu : {"0.2", "0.45"}) {
     const fs::path sub = out / ("repose_mu" + mu);
@@ -575,16 +582,8 @@ TEST(VerificationFrictionCalibration, ReposeStepRunsTheGridWithTheGivenWallFrict
 // in repose_mur<value>/, and calibration.csv and result.csv name the varied entry.
 TEST(VerificationFrictionCalibration, ReposeStepCanVaryTheRollingFrictionAtAFixedParticleFriction) {
   const fs::path out = scratch() / "calibrate_rolling";
-  fs::remove_all(out);
-  std::string overrides = reference_option() +
-                          " --set Sample/sample_mass_g=0.3 --set Funnel/run_time_s=0.15 --set Shapes/spheres_per_clump=4"
-                          " --set Particle material/friction=0.27";
-  for (std::size_t at; (at = overrides.find(" --set ")) != std::string::npos;) overrides.replace(at, 7, ";");
-  const Result r = anode("calibrate-friction --quiet --out " + out.string() +
-                         " --set Target/repose_angle_deg=20 --set Target/repose_figure=lab"
-                         " --set Grid/repose_varies=rolling_friction --set Grid/rolling_friction=0.1,0.6"
-                         " --set 'Scenes/overrides=" + overrides + "'");
-  EXPECT_TRUE(r.code == 0 || r.code == 3) << r.code << ": " << r.err << r.out;
+  run_tiny_repose_calibration(out, "--set Grid/repose_varies=rolling_friction --set Grid/rolling_friction=0.1,0.6",
+                              " --set Particle material/friction=0.27");
   const std::string calibration = anode_test::slurp_file(out / "calibration.csv");
   for (const std::string mu_r : {"0.1", "0.6"}) {
     const fs::path sub = out / ("repose_mur" + mu_r);
