@@ -122,23 +122,19 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
     }
     if (!context.parameter_file.empty()) anode::read_parameter_file(prm, context.parameter_file);
     for (const auto& o : overrides) anode::apply_override(prm, o);
+    // Where the parameters came from, for --check and for the errors of the scene built from them.
+    std::string from = context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file;
+    if (!overrides.empty()) from += " with " + std::to_string(overrides.size()) + " command-line override(s)";
     if (check_only) {
       // Entries, patterns and ranges are checked by the parse; what only the scene can tell (a
       // recipe the table lacks, a mesh folder that is missing) is checked when it runs.
-      if (root)
-        std::cout << "anode " << command->name << ": "
-                  << (context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file)
-                  << (overrides.empty() ? std::string() : " with " + std::to_string(overrides.size()) + " override(s)")
-                  << ": the parameters parse\n";
+      if (root) std::cout << "anode " << command->name << ": " << from << ": the parameters parse\n";
       return 0;
     }
     try {
       return command->run(prm, context);
     } catch (const dem::InputError& e) {
       // The scene built from the file is invalid: say which file it came from.
-      std::string from = context.parameter_file.empty() ? std::string("embedded defaults")
-                                                        : context.parameter_file;
-      if (!overrides.empty()) from += " with " + std::to_string(overrides.size()) + " command-line override(s)";
       throw dem::InputError(from + ": " + e.what());
     }
   } catch (const dem::InputError& e) {

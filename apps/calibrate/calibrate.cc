@@ -165,6 +165,8 @@ struct Step {
   std::vector<std::string> also_set;  ///< further entries set to the grid value (mu_r: the wall's too)
   std::vector<std::string> switches;  ///< fixed settings that the varied entry needs
   std::string folder = "_mu";         ///< sub-run folder: <name><folder><value>
+  std::string quantity;               ///< what the grid varies, in words: "wall friction"
+  std::string symbol = "mu";          ///< its symbol in the printed ranges
   std::string column;    ///< the summary.csv column read
   double target = 0;
   std::vector<double> grid;
@@ -225,7 +227,7 @@ void run_grid(Step& step, const std::vector<std::string>& base_args, const fs::p
 std::string range_text(const Step& s) {
   if (!s.fitted) return dem::cat("no ", s.name, " run measured an angle");
   return dem::cat("angles span ", number(s.inversion.figure_min, 4), "..", number(s.inversion.figure_max, 4),
-                  " deg over ", s.entry == "Particle material/rolling_friction" ? "mu_r" : "mu", " in [",
+                  " deg over ", s.symbol, " in [",
                   number(s.inversion.x_min, 4), ", ", number(s.inversion.x_max, 4), "]");
 }
 
@@ -234,9 +236,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   Step tilt, repose;
   tilt.name = "tilt";
   tilt.entry = "Wall material/friction";
+  tilt.quantity = "wall friction";
   tilt.column = "slip_angle_deg";
   repose.name = "repose";
   repose.entry = "Particle material/friction";
+  repose.quantity = "particle friction";
   repose.column = "angle_of_repose_deg";
   prm.enter_subsection("Target");
   tilt.target = prm.get_double("slip_angle_deg");
@@ -255,6 +259,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     repose.also_set = {"Wall material/rolling_friction"};
     repose.switches = {"Contact/rolling_resistance=true"};
     repose.folder = "_mur";
+    repose.quantity = "rolling friction mu_r";
+    repose.symbol = "mu_r";
   } else if (do_repose) {
     repose.grid = friction_list("Grid/particle_friction", prm.get("particle_friction"));
   }
@@ -334,13 +340,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     if (ok) j.set("calibrated_friction", s->inversion.value);
     scenes.set(s->name, j);
     const std::string what = s->name == "tilt" ? "slip angle" : "repose angle";
-    const std::string friction = s->name == "tilt"                              ? "wall friction"
-                                 : s->entry == "Particle material/friction" ? "particle friction"
-                                                                             : "rolling friction mu_r";
     if (!ran)
       line << " " << what << " " << number(s->target, 4) << " deg: not run (step A not reachable);";
     else if (ok)
-      line << " " << what << " " << number(s->target, 4) << " deg -> " << friction << " "
+      line << " " << what << " " << number(s->target, 4) << " deg -> " << s->quantity << " "
            << number(s->inversion.value, 4) << " (" << range_text(*s) << ");";
     else {
       unreachable << "anode calibrate-friction: " << what << " " << number(s->target, 4)
