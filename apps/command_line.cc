@@ -7,6 +7,8 @@
 // Exit codes: 0 success, 1 internal error, 2 bad input (usage, parameters, scene),
 //             3 the simulation failed at run time (e.g. NaN) or a calibration target is not
 //             reachable (calibrate-friction), 4 partial result (see message).
+#include <deal.II/base/mpi.h>
+
 #include <iostream>
 #include <string>
 #include <vector>
@@ -46,14 +48,27 @@ void print_command_help(const anode::Command& c) {
             << "options:\n"
             << "  --out DIR        output directory (overrides 'Output/directory')\n"
             << "  --set S/E=V      override one parameter after reading the file\n"
-            << "  --check          read the file and the overrides, report the first bad entry\n"
-            << "                   (file:line) and exit (0 = they parse); nothing runs or is written\n"
+            << "  --check          read the file, the overrides and the inputs they name, build the\n"
+            << "                   scene, report the first problem (a bad entry as file:line) and\n"
+            << "                   exit (0 = it would run); nothing runs or is written\n"
             << "  --quiet          no progress line\n";
 }
 
 }  // namespace
 
 namespace anode {
+
+bool root_process() {
+  return !dealii::Utilities::MPI::job_supports_mpi() || dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+}
+
+bool stop_for_check(const CommandContext& context, const std::string& built) {
+  if (!context.check_only) return false;
+  if (root_process())
+    std::cout << "anode " << context.command_name << ": " << context.source
+              << ": the parameters parse and the scene builds (" << built << "); nothing was run or written\n";
+  return true;
+}
 
 int run_command_line(const std::vector<std::string>& argv, bool root) {
   const std::vector<std::string> args(argv.begin() + (argv.empty() ? 0 : 1), argv.end());
@@ -80,7 +95,7 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
   anode::CommandContext context;
   context.argv = argv;
   std::vector<std::string> overrides;
-  bool check_only = false;  // --check: parse the input, run nothing (before a long run)
+  bool check_only = false;  // --check: read the input and build the scene, run nothing
   try {
     dealii::ParameterHandler prm;
     command->declare_parameters(prm);
@@ -125,12 +140,9 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
     // Where the parameters came from, for --check and for the errors of the scene built from them.
     std::string from = context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file;
     if (!overrides.empty()) from += " with " + std::to_string(overrides.size()) + " command-line override(s)";
-    if (check_only) {
-      // Entries, patterns and ranges are checked by the parse; what only the scene can tell (a
-      // recipe the table lacks, a mesh folder that is missing) is checked when it runs.
-      if (root) std::cout << "anode " << command->name << ": " << from << ": the parameters parse\n";
-      return 0;
-    }
+    context.check_only = check_only;
+    context.command_name = command->name;
+    context.source = from;
     try {
       return command->run(prm, context);
     } catch (const dem::InputError& e) {

@@ -178,28 +178,57 @@ struct Step {
 
 /// Runs the scene at every grid value (in-process, stdout to <sub-run>/stdout.txt) and reads
 /// its figure. Throws if a sub-run fails.
+/// The command line of one grid point's sub-run.
+std::vector<std::string> grid_point_arguments(const Step& step, const std::vector<std::string>& base_args,
+                                              const fs::path& sub, const std::vector<std::string>& extra_sets,
+                                              double mu) {
+  std::vector<std::string> args = base_args;
+  args.insert(args.end(), {"--out", sub.string()});
+  for (const auto& s : extra_sets) args.insert(args.end(), {"--set", s});
+  for (const auto& s : step.switches) args.insert(args.end(), {"--set", s});
+  args.insert(args.end(), {"--set", step.entry + "=" + number(mu, 10)});
+  for (const auto& e : step.also_set) args.insert(args.end(), {"--set", e + "=" + number(mu, 10)});
+  return args;
+}
+
+/// Runs a sub-command in-process with its standard output captured (its errors go to stderr).
+int run_captured(const std::vector<std::string>& args, std::string* output) {
+  std::ostringstream captured;
+  std::streambuf* saved = std::cout.rdbuf(captured.rdbuf());
+  int code = 1;
+  try {
+    code = run_command_line(args, true);
+  } catch (...) {
+    std::cout.rdbuf(saved);
+    throw;
+  }
+  std::cout.rdbuf(saved);
+  *output = captured.str();
+  return code;
+}
+
+/// --check: every grid point's scene is built by the sub-command's own --check (nothing runs).
+void check_grid(const Step& step, const std::vector<std::string>& base_args, const fs::path& out,
+                const std::vector<std::string>& extra_sets) {
+  for (const double mu : step.grid) {
+    std::vector<std::string> args =
+        grid_point_arguments(step, base_args, out / (step.name + step.folder + number(mu)), extra_sets, mu);
+    args.push_back("--check");
+    std::string unused;
+    if (run_captured(args, &unused) != 0)
+      throw dem::InputError(dem::cat("the ", step.name, " scene at ", step.entry, " = ", mu,
+                                     " does not build (its message above)"));
+  }
+}
+
 void run_grid(Step& step, const std::vector<std::string>& base_args, const fs::path& out,
               const std::vector<std::string>& extra_sets) {
   for (const double mu : step.grid) {
     const fs::path sub = out / (step.name + step.folder + number(mu));
-    std::vector<std::string> args = base_args;
-    args.insert(args.end(), {"--out", sub.string()});
-    for (const auto& s : extra_sets) args.insert(args.end(), {"--set", s});
-    for (const auto& s : step.switches) args.insert(args.end(), {"--set", s});
-    args.insert(args.end(), {"--set", step.entry + "=" + number(mu, 10)});
-    for (const auto& e : step.also_set) args.insert(args.end(), {"--set", e + "=" + number(mu, 10)});
-    std::ostringstream captured;
-    std::streambuf* saved = std::cout.rdbuf(captured.rdbuf());
-    int code = 1;
-    try {
-      code = run_command_line(args, true);
-    } catch (...) {
-      std::cout.rdbuf(saved);
-      throw;
-    }
-    std::cout.rdbuf(saved);
+    std::string captured;
+    const int code = run_captured(grid_point_arguments(step, base_args, sub, extra_sets, mu), &captured);
     if (fs::is_directory(sub))
-      dem::io::write_atomically(sub / "stdout.txt", [&](std::ostream& o) { o << captured.str(); });
+      dem::io::write_atomically(sub / "stdout.txt", [&](std::ostream& o) { o << captured; });
     if (code != 0) {
       const std::string what = dem::cat("the ", step.name, " sub-run at ", step.entry, " = ", mu, " (",
                                         sub.string(), ") exited with code ", code, " (its message above)");
@@ -281,6 +310,13 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::uint64_t tilt_seed = 0, repose_seed = 0;
   if (do_tilt) tilt_args = sub_run_arguments("tilt", tilt_file, tilt_overrides, context.quiet, &tilt_seed);
   if (do_repose) repose_args = sub_run_arguments("repose", repose_file, repose_overrides, context.quiet, &repose_seed);
+  if (context.check_only) {
+    // The repose grid is checked at the wall friction it would get if the tilt step is skipped.
+    if (do_tilt) check_grid(tilt, tilt_args, out, {});
+    if (do_repose) check_grid(repose, repose_args, out, {"Wall material/friction=" + number(wall_friction, 10)});
+  }
+  if (stop_for_check(context, dem::cat(tilt.grid.size(), " tilt and ", repose.grid.size(), " repose scenes")))
+    return 0;
 
   dem::io::RunDirectory dir(out, "calibrate-friction");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

@@ -15,7 +15,20 @@ struct CommandContext {
   std::filesystem::path output;      ///< --out, overrides the file's output directory if set
   bool quiet = false;                ///< --quiet: no progress line
   std::vector<std::string> argv;     ///< the full command line, for run.json
+  /// --check: the command reads its inputs and builds its scene as for a run, then stops at
+  /// stop_for_check() before it computes or writes anything.
+  bool check_only = false;
+  std::string command_name;          ///< e.g. "vbd", for messages
+  std::string source;                ///< "embedded defaults" or the file, with the override count
 };
+
+/// Rank 0 of MPI_COMM_WORLD, or true where MPI is not started (the in-process tests of --check).
+bool root_process();
+
+/// Every command calls this once its inputs are read and its scene is built, just before the
+/// first step of the computation and before its output directory is created. With --check it
+/// prints what was built (`built`, one short phrase) and returns true: the command then returns 0.
+bool stop_for_check(const CommandContext& context, const std::string& built);
 
 struct Command {
   std::string name;

@@ -94,6 +94,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   protocol.record_interval = prm.get_double("history_interval_s");
   protocol.seed = std::uint64_t(prm.get_integer("seed"));
   prm.leave_subsection();
+  if (stop_for_check(context, dem::cat(cases.size(), " binder case(s), coke ", 1e3 * coke.mass, " g of ", coke.shapes.size(), " shapes")))
+    return 0;
 
   dem::io::RunDirectory dir(directory, "compact");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

@@ -90,7 +90,7 @@ std::vector<double> split_doubles(const std::string& text) {
 
 int run(ParameterHandler& prm, const CommandContext& context) {
   const MPI_Comm communicator = MPI_COMM_WORLD;
-  const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+  const bool root = root_process();  // (MPI calls come after the --check point)
 
   // --- Read and check everything first: bad input must fail before anything is written.
   const std::filesystem::path directory = read_output_directory(prm, context);
@@ -151,6 +151,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const fem::conduction::LayeredConductivity conductivity(interfaces, sigma);
   const double exact = fem::conduction::series_effective_conductivity(interfaces, sigma, height);
   const bool interfaces_on_faces = p.n_cells[2] % sigma.size() == 0;
+
+  if (stop_for_check(context, dem::cat(p.n_cells[0], " x ", p.n_cells[1], " x ", p.n_cells[2], " cells, ",
+                                      sigma.size(), " conductivity layer(s)")))
+    return 0;
 
   // --- Output directory (rank 0 writes run.json; every rank writes its piece of the VTU).
   std::unique_ptr<dem::io::RunDirectory> dir;

@@ -176,6 +176,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   bool any_paste = false;
   for (double c : contents) any_paste |= c > 0;
   if (any_paste) recipe.shapes = dem::read_clump_library(library_path).templates();
+  if (stop_for_check(context, dem::cat(contents.size(), " coke content(s) x ", frequencies.size(), " frequencies",
+                                      any_paste ? dem::cat(", ", recipe.shapes.size(), " clump shapes") : "")))
+    return 0;
 
   // --- Build every sample and run the sweeps (run_dsr checks the sample and test first);
   // results stay in memory until everything is done, so bad input or a failure writes nothing.

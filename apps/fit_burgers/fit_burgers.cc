@@ -81,6 +81,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const std::vector<models::SweepPoint> sweep = models::points(rows);
   models::BurgersFit fit;
   models::validate_sweep(sweep, file);
+  if (stop_for_check(context, dem::cat(sweep.size(), " sweep points of ", file))) return 0;
   try {
     fit = models::fit_burgers(sweep, options);
   } catch (const dem::InputError& e) {

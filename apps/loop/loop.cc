@@ -76,6 +76,7 @@ int run_loop_command(ParameterHandler& prm, const CommandContext& context) {
 
   // --- Everything that can fail on bad input happens before OUT exists.
   const models::loop::Dataset dataset = models::loop::read_dataset(data);
+  if (stop_for_check(context, dem::cat(dataset.n_rows(), " measured rows in ", data))) return 0;
   const models::loop::LoopResult result = models::loop::run_loop(dataset, options);
   const dem::io::Json report = models::loop::report_json(dataset, result, options);
   const std::string markdown = models::loop::report_markdown(dataset, result, options);
@@ -198,6 +199,7 @@ int run_synth_command(ParameterHandler& prm, const CommandContext& context) {
   o.rows = int(prm.get_integer("rows"));
   prm.leave_subsection();
   if (out.empty()) throw dem::InputError("Output/directory is empty");
+  if (stop_for_check(context, "family " + family)) return 0;
   const models::loop::SynthDataset s = models::loop::synthesize(o);
 
   dem::io::RunDirectory dir(out, "loop-synth");

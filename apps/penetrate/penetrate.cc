@@ -99,6 +99,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   s.record_interval = prm.get_double("history_interval_s");
   s.seed = std::uint64_t(prm.get_integer("seed"));
   prm.leave_subsection();
+  if (stop_for_check(context, dem::cat(cases.size(), " binder case(s), ", s.grains, " grains of ", coke.shapes.size(), " shapes")))
+    return 0;
 
   dem::io::RunDirectory dir(directory, "penetrate");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

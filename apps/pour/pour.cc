@@ -152,6 +152,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   else
     sim.setup();  // validates the scene (time step, walls, overlaps)
 
+  if (stop_for_check(context, dem::cat(system.n_bodies(), " bodies, time step ", sim.settings().time_step, " s")))
+    return 0;
+
   // --- Run, writing snapshots and checkpoints.
   dem::io::RunDirectory dir(out.directory, "pour");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

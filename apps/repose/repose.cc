@@ -238,6 +238,9 @@ int refit(ParameterHandler& prm, const CommandContext& context, const std::files
       take("kinetic_energy_J", facts.kinetic_energy);
     }
   }
+  if (stop_for_check(context, dem::cat("a refit of ", source.string(), " from ",
+                                      from_spheres ? "spheres.vtu" : "profile.csv")))
+    return 0;
   dem::io::RunDirectory dir(out.directory, "repose");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
   dir.record("refit_of", fs::absolute(source).string());
@@ -420,6 +423,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (gated && interval * double(n_layers - 1) >= gate_open)
     throw dem::InputError(dem::cat("Funnel/gate_open_time_s = ", gate_open, " s: the layers are fed until ",
                                    interval * double(n_layers - 1), " s; open the gate later"));
+  if (stop_for_check(context, dem::cat(sample.grains.size(), " grains, ", feeder.inserted(),
+                                      " in the first release, time step ", dt, " s")))
+    return 0;
 
   dem::io::RunDirectory dir(out.directory, "repose");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

@@ -142,6 +142,8 @@ int run_generate(ParameterHandler& prm, const CommandContext& context) {
     }
   }
 
+  if (stop_for_check(context, dem::cat(n, " shapes for each of ", fractions.size(), " fraction(s)"))) return 0;
+
   // --- Generate all grains first (nothing is written if any fails).
   dem::io::Progress progress("shapes generate", double(n) * fractions.size(), context.quiet);
   std::vector<std::vector<dem::geometry::GrainShape>> libraries;
@@ -277,6 +279,7 @@ int run_convert(ParameterHandler& prm, const CommandContext& context) {
   }
   std::vector<dem::geometry::TriangleMesh> meshes;
   for (const auto& f : files) meshes.push_back(dem::geometry::read_mesh(f, unit));
+  if (stop_for_check(context, dem::cat(files.size(), " mesh(es) read from ", input.string()))) return 0;
 
   dem::io::Progress progress("shapes convert", double(files.size()), context.quiet);
   dem::ClumpLibrary library;

@@ -512,7 +512,7 @@ void require_same(const std::filesystem::path& state, const std::string& entry, 
 int run(ParameterHandler& prm, const CommandContext& context) {
   const auto wall_start = std::chrono::steady_clock::now();
   const MPI_Comm communicator = MPI_COMM_WORLD;
-  const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+  const bool root = root_process();  // (MPI calls come after the --check point)
   // --- Read and validate everything before anything is written.
   const OutputSettings out = read_output(prm, context);
   if (!out.restart_from.empty())
@@ -684,6 +684,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     sim.walls()[plunger].motion() = held_plunger;
   }
   const double dt = sim.settings().time_step;
+  if (stop_for_check(context, reanalyse ? dem::cat("a re-analysis of ", reanalyse_state.string(), ", ",
+                                                  sample.grains.size(), " grains")
+                                        : dem::cat(sample.grains.size(), " grains, time step ", dt, " s, ",
+                                                   levels_mpa.size(), " stress level(s)")))
+    return 0;
   auto plunger_height = [&] { return height + sim.walls()[plunger].displacement().z(); };
   double d_mean = 0;
   for (const auto& g : sample.grains) d_mean += g.diameter / double(sample.grains.size());

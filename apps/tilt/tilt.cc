@@ -87,6 +87,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::Simulation sim(system, std::move(walls), settings);
   sim.setup();
   const double dt = sim.settings().time_step;
+  if (stop_for_check(context, dem::cat(sample.grains.size(), " grains on the plate, time step ", dt, " s")))
+    return 0;
 
   dem::io::RunDirectory dir(out.directory, "tilt");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);
@@ -107,15 +109,16 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const std::uint64_t record_every = std::max<std::uint64_t>(1, std::llround(0.005 / dt));
   double angle = 0;
   double half_angle = -1;
-  // Position of a grain in the plate frame (rotation by -angle about y through the origin).
-  auto in_plate_frame = [&](const dem::Vec3& x) {
-    return dem::Vec3(Eigen::AngleAxisd(-angle, dem::Vec3::UnitY()) * x);
-  };
+  // From the lab to the plate frame: the rotation by -angle about y through the origin, set once
+  // per step (an AngleAxis applied to a vector is this matrix times it, so the numbers are the same).
+  dem::Mat3 to_plate = dem::Mat3::Identity();
+  dem::Quat plate_turn = dem::Quat::Identity();
+  auto in_plate_frame = [&](const dem::Vec3& x) { return dem::Vec3(to_plate * x); };
   // How far grain k has tipped or rolled since the tilt began, seen from the plate (which has
   // turned by `angle` about y): the angle between the plate normal and the body direction that
   // lay along it at the start. A turn about the normal (a sliding grain that yaws) does not count.
   auto rotation_on_plate = [&](std::size_t k) {
-    const dem::Quat relative = dem::Quat(Eigen::AngleAxisd(-angle, dem::Vec3::UnitY())) *
+    const dem::Quat relative = plate_turn *
                                system.clumps.orientation[k].normalized() * reference_orientation[k].normalized().conjugate();
     const double cosine = (relative.toRotationMatrix() * dem::Vec3::UnitZ()).z();
     return std::acos(std::clamp(cosine, -1.0, 1.0));
@@ -142,6 +145,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   while (angle < max_angle) {
     sim.step();
     angle = sim.walls()[0].angle();
+    const Eigen::AngleAxisd turn(-angle, dem::Vec3::UnitY());
+    to_plate = turn.toRotationMatrix();
+    plate_turn = dem::Quat(turn);
     std::size_t slipped = 0;
     double mean = 0;
     for (std::size_t k = 0; k < n; ++k) {

@@ -174,6 +174,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double layer_interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
   const dem::analysis::BedRegion region = dem::analysis::BedRegion::cylinder(diameter);
 
+  if (stop_for_check(context, dem::cat(sample.grains.size(), " grains, time step ", dt, " s, ",
+                                      system.n_bodies(), " in the first release")))
+    return 0;
+
   // --- Output directory and record.
   dem::io::RunDirectory dir(out.directory, "vbd");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

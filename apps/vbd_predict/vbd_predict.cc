@@ -172,6 +172,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     classes.push_back(c);
   }
 
+  if (stop_for_check(context, dem::cat(runs.size(), " vbd runs, ", recipe_names.size(), " recipe(s)"))) return 0;
+
   // --- Evaluate per run.
   struct Row {
     std::string recipe, method;

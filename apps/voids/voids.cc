@@ -221,6 +221,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   options.radii = radii;
   options.max_per_radius = max_per_radius;
 
+  if (stop_for_check(context, dem::cat(packing.spheres.size(), " spheres in ", file.string(), ", ", radii.size(),
+                                      " radii")))
+    return 0;
+
   // --- Output directory and record.
   dem::io::RunDirectory dir(out_dir, "voids");
   dir.set_inputs(parameters_as_json(prm), context.parameter_file);

@@ -112,9 +112,11 @@ TEST(UnitCommandLine, HelpListsCommandsAndEachHasHelpAndTemplate) {
 
 // The examples are what a new user runs first, so they must not rot as entries are renamed:
 // every parameter file under examples/ (data folders of `anode loop` aside) is listed in
-// examples/README.md with its command, and `anode <command> <file> --check` accepts it. The
-// check itself must fail on a bad entry (exit 2, file:line) and must not run or write anything.
-TEST(UnitCommandLine, EveryExampleIsListedAndItsParametersParse) {
+// examples/README.md with its command, and `anode <command> <file> --check`, run from the
+// repository root as the README says, reads it, resolves the inputs it names and builds its scene.
+// The check must fail on a bad entry (exit 2, file:line), on a missing input and on a scene that
+// cannot be built, and it must not run or write anything.
+TEST(UnitCommandLine, EveryExampleIsListedAndItsSceneBuildsUnderCheck) {
   const fs::path examples = ANODE_EXAMPLES_DIR;
   std::map<std::string, std::string> listed;  // file (relative to examples/) -> command
   std::istringstream readme(anode_test::slurp_file(examples / "README.md"));
@@ -123,25 +125,48 @@ TEST(UnitCommandLine, EveryExampleIsListedAndItsParametersParse) {
     std::smatch m;
     if (std::regex_search(line, m, row)) listed[m[1].str()] = m[3].str();
   }
+  const fs::path dir = scratch() / "check_examples";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // voids_skeleton.prm reads the state of a vbd run made before it (runs/skel): given a packing here.
+  {
+    std::ofstream lattice(dir / "lattice.csv");
+    lattice << "x_mm,y_mm,z_mm,radius_mm\n";
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) lattice << 2 * i << ',' << 2 * j << ",1,1\n";
+  }
+  const std::map<std::string, std::vector<std::string>> earlier_run = {
+      {"voids_skeleton.prm", {"--set", "Packing/file=" + (dir / "lattice.csv").string(), "--set", "Packing/bed_height_mm=2",
+                              "--set", "Packing/skeleton_mass_g=10"}}};
+  struct InDirectory {  // the examples name their inputs relative to the repository root
+    fs::path previous = fs::current_path();
+    explicit InDirectory(const fs::path& d) { fs::current_path(d); }
+    ~InDirectory() { fs::current_path(previous); }
+  };
   std::size_t checked = 0;
-  for (const auto& entry : fs::recursive_directory_iterator(examples)) {
-    const fs::path rel = fs::relative(entry.path(), examples);
-    if (!entry.is_regular_file() || *rel.begin() == "loop") continue;  // loop/: datasets, not parameters
-    const std::string ext = rel.extension().string();
-    if (ext != ".prm" && ext != ".json") continue;
-    const auto it = listed.find(rel.generic_string());
-    ASSERT_NE(it, listed.end()) << rel << " is not listed in examples/README.md";
-    const Result r = anode_in_process({it->second, entry.path().string(), "--check"});
-    EXPECT_EQ(r.code, 0) << rel << " (" << it->second << "): " << r.err;
-    EXPECT_NE(r.out.find("the parameters parse"), std::string::npos) << rel << ": " << r.out;
-    ++checked;
+  {
+    const InDirectory root(examples.parent_path());
+    for (const auto& entry : fs::recursive_directory_iterator(examples)) {
+      const fs::path rel = fs::relative(entry.path(), examples);
+      if (!entry.is_regular_file() || *rel.begin() == "loop") continue;  // loop/: datasets, not parameters
+      const std::string ext = rel.extension().string();
+      if (ext != ".prm" && ext != ".json") continue;
+      const auto it = listed.find(rel.generic_string());
+      ASSERT_NE(it, listed.end()) << rel << " is not listed in examples/README.md";
+      std::vector<std::string> args = {it->second, (fs::path("examples") / rel).string(), "--check",
+                                       "--out", (dir / "out_example").string()};
+      if (const auto e = earlier_run.find(rel.generic_string()); e != earlier_run.end())
+        args.insert(args.end(), e->second.begin(), e->second.end());
+      const Result r = anode_in_process(args);
+      EXPECT_EQ(r.code, 0) << rel << " (" << it->second << "): " << r.err;
+      EXPECT_NE(r.out.find("the parameters parse and the scene builds"), std::string::npos) << rel << ": " << r.out;
+      EXPECT_FALSE(fs::exists(dir / "out_example")) << rel << ": --check wrote its output directory";
+      ++checked;
+    }
   }
   EXPECT_EQ(checked, listed.size()) << "examples/README.md lists a file that does not exist";
   EXPECT_GE(checked, 13u);
   // A bad entry: exit 2, file:line, and --check writes nothing even with --out.
-  const fs::path dir = scratch() / "check_examples";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
   {
     std::ofstream bad(dir / "bad.prm");
     bad << "subsection Output\n  set directory = " << (dir / "out").string() << "\nend\nsubsection Vibration\n"
@@ -154,6 +179,42 @@ TEST(UnitCommandLine, EveryExampleIsListedAndItsParametersParse) {
   EXPECT_EQ(good.code, 0) << good.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
   EXPECT_FALSE(fs::exists(dir / "out2"));
+  // What only the scene can tell. A missing input file:
+  const Result missing = anode_in_process({"voids", "--check", "--set", "Packing/file=" + (dir / "none.h5").string()});
+  EXPECT_EQ(missing.code, 2) << missing.out;
+  EXPECT_NE(missing.err.find("none.h5' does not exist"), std::string::npos) << missing.err;
+  // A lifted cylinder too short for the sample (10 g of -4+8 needs a column about 30 mm high):
+  const Result short_cylinder = anode_in_process({"repose", "--check", "--set", "Heap/method=lifted_cylinder",
+                                                  "--set", "Cylinder/height_mm=15"});
+  EXPECT_EQ(short_cylinder.code, 2) << short_cylinder.out;
+  EXPECT_NE(short_cylinder.err.find("grains fit in one release"), std::string::npos) << short_cylinder.err;
+  // A grid point of calibrate-friction whose sub-scene cannot be built (the same cylinder):
+  const Result grid = anode_in_process({"calibrate-friction", "--check", "--set", "Target/slip_angle_deg=0",
+                                        "--set", "Target/repose_angle_deg=31", "--set",
+                                        "Scenes/repose_overrides=Heap/method=lifted_cylinder; Cylinder/height_mm=15"});
+  EXPECT_EQ(grid.code, 2) << grid.out;
+  EXPECT_NE(grid.err.find("does not build"), std::string::npos) << grid.err;
+  EXPECT_NE(grid.err.find("grains fit in one release"), std::string::npos) << grid.err;
+  fs::remove_all(dir);
+}
+
+// Every command stops at its --check point: on its embedded defaults it either builds its scene
+// or names the input it lacks (exit 2), and it never creates its output directory.
+TEST(UnitCommandLine, CheckStopsEveryCommandBeforeItRunsOrWrites) {
+  const fs::path dir = scratch() / "check_commands";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& c : anode::commands()) {
+    const fs::path out = dir / c.name;
+    const Result r = anode_in_process({c.name, "--check", "--out", out.string(), "--quiet"});
+    EXPECT_TRUE(r.code == 0 || r.code == 2) << c.name << ": exit " << r.code << "\n" << r.err;
+    if (r.code == 0)
+      EXPECT_NE(r.out.find("anode " + c.name + ": embedded defaults: the parameters parse and the scene builds ("),
+                std::string::npos) << c.name << ": " << r.out;
+    else
+      EXPECT_NE(r.err.find("anode " + c.name + ": error: "), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << c.name << ": --check wrote " << out;
+  }
   fs::remove_all(dir);
 }
 
