@@ -256,7 +256,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
             << contacts.size() << " contacts, kinetic energy " << system.kinetic_energy()
             << " J\n  floor load " << floor_force << " N, bed weight " << weight
             << " N (ratio " << floor_force / weight
-            << "; below 1 by the weight the side walls carry through friction)\n  output: "
+            << (floor_force < weight ? "; the side walls carry the rest through friction"
+                                     : "; above 1: the wall friction holds the bed down, or it still moves")
+            << ")\n  output: "
             << dir.path().string()
             << '\n';
   return 0;
