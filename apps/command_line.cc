@@ -95,7 +95,6 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
   anode::CommandContext context;
   context.argv = argv;
   std::vector<std::string> overrides;
-  bool check_only = false;  // --check: read the input and build the scene, run nothing
   try {
     dealii::ParameterHandler prm;
     command->declare_parameters(prm);
@@ -124,8 +123,8 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
         overrides.push_back(args[k]);
       } else if (a == "--quiet" || a == "-q") {
         context.quiet = true;
-      } else if (a == "--check") {
-        check_only = true;
+      } else if (a == "--check") {  // read the input and build the scene, run nothing
+        context.check_only = true;
       } else if (!a.empty() && a[0] == '-') {
         throw dem::InputError("unknown option '" + a + "' (see anode " + command->name + " --help)");
       } else if (context.parameter_file.empty()) {
@@ -138,16 +137,14 @@ int run_command_line(const std::vector<std::string>& argv, bool root) {
     if (!context.parameter_file.empty()) anode::read_parameter_file(prm, context.parameter_file);
     for (const auto& o : overrides) anode::apply_override(prm, o);
     // Where the parameters came from, for --check and for the errors of the scene built from them.
-    std::string from = context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file;
-    if (!overrides.empty()) from += " with " + std::to_string(overrides.size()) + " command-line override(s)";
-    context.check_only = check_only;
+    context.source = context.parameter_file.empty() ? std::string("embedded defaults") : context.parameter_file;
+    if (!overrides.empty()) context.source += " with " + std::to_string(overrides.size()) + " command-line override(s)";
     context.command_name = command->name;
-    context.source = from;
     try {
       return command->run(prm, context);
     } catch (const dem::InputError& e) {
       // The scene built from the file is invalid: say which file it came from.
-      throw dem::InputError(from + ": " + e.what());
+      throw dem::InputError(context.source + ": " + e.what());
     }
   } catch (const dem::InputError& e) {
     if (root) std::cerr << "anode " << command->name << ": error: " << e.what() << '\n';

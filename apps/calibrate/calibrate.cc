@@ -176,8 +176,11 @@ struct Step {
   bool fitted = false;
 };
 
-/// Runs the scene at every grid value (in-process, stdout to <sub-run>/stdout.txt) and reads
-/// its figure. Throws if a sub-run fails.
+/// The folder of one grid point's sub-run: <out>/<name><folder><value>.
+fs::path sub_run_folder(const Step& step, const fs::path& out, double mu) {
+  return out / (step.name + step.folder + number(mu));
+}
+
 /// The command line of one grid point's sub-run.
 std::vector<std::string> grid_point_arguments(const Step& step, const std::vector<std::string>& base_args,
                                               const fs::path& sub, const std::vector<std::string>& extra_sets,
@@ -191,8 +194,9 @@ std::vector<std::string> grid_point_arguments(const Step& step, const std::vecto
   return args;
 }
 
-/// Runs a sub-command in-process with its standard output captured (its errors go to stderr).
-int run_captured(const std::vector<std::string>& args, std::string* output) {
+/// Runs a sub-command in-process with its standard output captured into `output` (nullptr:
+/// discarded); its errors go to stderr.
+int run_captured(const std::vector<std::string>& args, std::string* output = nullptr) {
   std::ostringstream captured;
   std::streambuf* saved = std::cout.rdbuf(captured.rdbuf());
   int code = 1;
@@ -203,7 +207,7 @@ int run_captured(const std::vector<std::string>& args, std::string* output) {
     throw;
   }
   std::cout.rdbuf(saved);
-  *output = captured.str();
+  if (output) *output = captured.str();
   return code;
 }
 
@@ -211,20 +215,20 @@ int run_captured(const std::vector<std::string>& args, std::string* output) {
 void check_grid(const Step& step, const std::vector<std::string>& base_args, const fs::path& out,
                 const std::vector<std::string>& extra_sets) {
   for (const double mu : step.grid) {
-    std::vector<std::string> args =
-        grid_point_arguments(step, base_args, out / (step.name + step.folder + number(mu)), extra_sets, mu);
+    std::vector<std::string> args = grid_point_arguments(step, base_args, sub_run_folder(step, out, mu), extra_sets, mu);
     args.push_back("--check");
-    std::string unused;
-    if (run_captured(args, &unused) != 0)
+    if (run_captured(args) != 0)
       throw dem::InputError(dem::cat("the ", step.name, " scene at ", step.entry, " = ", mu,
                                      " does not build (its message above)"));
   }
 }
 
+/// Runs the scene at every grid value (in-process, stdout to <sub-run>/stdout.txt) and reads
+/// its figure. Throws if a sub-run fails.
 void run_grid(Step& step, const std::vector<std::string>& base_args, const fs::path& out,
               const std::vector<std::string>& extra_sets) {
   for (const double mu : step.grid) {
-    const fs::path sub = out / (step.name + step.folder + number(mu));
+    const fs::path sub = sub_run_folder(step, out, mu);
     std::string captured;
     const int code = run_captured(grid_point_arguments(step, base_args, sub, extra_sets, mu), &captured);
     if (fs::is_directory(sub))
