@@ -37,8 +37,10 @@
 #include "common/scene_parameters.h"
 #include "dem/analysis/heap_profile.h"
 #include "dem/core/error.h"
+#include "dem/io/atomic_file.h"
 #include "dem/io/csv_reader.h"
 #include "dem/io/csv_writer.h"
+#include "dem/io/json_writer.h"
 #include "dem/io/particle_output.h"
 #include "dem/io/progress.h"
 #include "dem/io/run_directory.h"
@@ -50,6 +52,45 @@ namespace anode {
 namespace {
 
 using dealii::ParameterHandler;
+
+// column.json, written with the column files at the lift: what a rerun of the lift in another
+// code needs (scripts/peer_lift_lammps.py): the time step, gravity, the cylinder and the contact
+// law of the grain pairs and of the grain-wall pairs, in SI units. Written at once (atomically),
+// since run.json is written only when the run ends.
+void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation& sim,
+                         const GrainSample& sample, double lift_speed, double r_cyl, double h_cyl,
+                         double b, double run_time) {
+  auto law = [](const dem::PairParameters& p) {
+    dem::io::Json j = dem::io::Json::object();
+    j.set("normal_stiffness_N_m", p.normal_stiffness);
+    j.set("tangential_stiffness_N_m", p.tangential_stiffness);
+    j.set("friction", p.friction);
+    j.set("restitution", p.restitution);
+    j.set("rolling_friction", p.rolling_friction);
+    j.set("tangential_damping_ratio", p.tangential_damping_ratio);
+    return j;
+  };
+  const dem::SimulationSettings& st = sim.settings();
+  dem::io::Json j = dem::io::Json::object();
+  j.set("time_s", sim.time());
+  j.set("time_step_s", st.time_step);
+  j.set("gravity_m_s2", std::abs(st.gravity.z()));
+  j.set("local_damping", st.local_damping);
+  j.set("normal_model", st.contact.normal == dem::NormalModel::linear  ? "linear"
+                        : st.contact.normal == dem::NormalModel::hertz ? "hertz"
+                                                                       : "burgers");
+  j.set("rolling_resistance", st.contact.rolling);
+  j.set("lift_speed_m_s", lift_speed);
+  j.set("cylinder_radius_m", r_cyl);
+  j.set("cylinder_height_m", h_cyl);
+  j.set("largest_bounding_radius_m", b);
+  j.set("column_top_m", dem::highest_sphere_top(sim.system()));
+  j.set("run_time_after_clearing_s", run_time);
+  // Material 0 stands for every fraction: they differ only in density (read_grain_sample).
+  j.set("grain_grain", law(sample.materials.pair(0, 0)));
+  j.set("grain_wall", law(sample.materials.pair(0, sample.wall_material)));
+  dem::io::write_atomically(dir.file("column.json"), [&](std::ostream& out) { j.write(out); out << '\n'; });
+}
 
 void declare(ParameterHandler& prm) {
   declare_output(prm, "runs/repose", 0);
@@ -503,6 +544,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       rec.set("rms_speed_at_lift_m_s", v_rms);
       rec.set("column_top_mm", 1e3 * dem::highest_sphere_top(system));
       dir.record("cylinder", rec);
+      // The settled column as it stood when the lift began: the common start of a rerun in
+      // another code (scripts/peer_lift_lammps.py) and a view of the column in ParaView.
+      dem::io::write_spheres_vtu(sim, dir.file("column_spheres.vtu"));
+      dem::io::write_clumps_vtu(sim, dir.file("column_clumps.vtu"));
+      dir.add_output("column_spheres.vtu");
+      dir.add_output("column_clumps.vtu");
+      write_column_record(dir, sim, sample, lift_speed, r_cyl, h_cyl, b, run_time);
+      dir.add_output("column.json");
       move_wall(container_wall, dem::Vec3(0, 0, lift_speed));
       lift = Lift::lifting;
     } else if (lift == Lift::lifting && sim.step_count() % lowest_bottom_sample_steps == 0 &&
@@ -574,7 +623,8 @@ Command repose_command() {
           "straight lines to the heap flank above the skirt of scattered grains in azimuthal "
           "sectors (summary.csv, fits.csv, profile.csv, spheres.vtu, run.json); Fit/only_from "
           "refits a finished run's profile.csv. Heap/method = lifted_cylinder forms the heap "
-          "instead by lifting an open cylinder off a settled column (section Cylinder).",
+          "instead by lifting an open cylinder off a settled column (section Cylinder); the column as "
+          "it stood at the lift is written too (column_spheres.vtu, column_clumps.vtu, column.json).",
           declare, run};
 }
 

@@ -255,6 +255,30 @@ TEST(VerificationLabScenes, ReposeLiftedCylinderReleasesTheSettledColumn) {
     r_max = std::max(r_max, std::hypot(x[0], x[1]));
   }
   EXPECT_GT(r_max, 0.010) << "the column did not spread beyond the cylinder";
+  // The column as it stood at the lift (the start of a peer code's rerun): every sphere inside
+  // the cylinder (within a contact overlap) and under the recorded column top, and the bodies
+  // carry the sample's mass.
+  {
+    const auto col = read_vtu(out / "column_spheres.vtu");
+    vtkUnstructuredGrid* g = col->GetOutput();
+    vtkDataArray* radius = g->GetPointData()->GetArray("radius");
+    ASSERT_NE(radius, nullptr);
+    ASSERT_EQ(g->GetNumberOfPoints(), grid->GetNumberOfPoints());
+    for (vtkIdType k = 0; k < g->GetNumberOfPoints(); ++k) {
+      const double* x = g->GetPoint(k);
+      const double rk = radius->GetTuple1(k);
+      EXPECT_LT(std::hypot(x[0], x[1]) + rk, 0.010 + 0.1 * rk) << "column sphere " << k << " outside the cylinder";
+      EXPECT_LT(x[2] + rk, column_top + 1e-9) << "column sphere " << k << " above the column top";
+    }
+    const auto bodies = read_vtu(out / "column_clumps.vtu");
+    vtkDataArray* mass = bodies->GetOutput()->GetPointData()->GetArray("mass");
+    ASSERT_NE(mass, nullptr);
+    ASSERT_NE(bodies->GetOutput()->GetPointData()->GetArray("principal_inertia"), nullptr);
+    double total = 0;
+    for (vtkIdType k = 0; k < mass->GetNumberOfTuples(); ++k) total += mass->GetTuple1(k);
+    EXPECT_NEAR(total, 1.0e-3, 0.01e-3) << "the bodies of the column do not carry the 1 g sample";
+    EXPECT_TRUE(fs::exists(out / "column.json"));
+  }
   fs::remove_all(out);
   // Lifting before the column has settled is refused; the funnel's gate does not apply.
   const Result early = anode("repose --quiet --out " + out.string() + reference_option() + scene +

@@ -41,6 +41,7 @@ void write_clumps_vtu(const Simulation& sim, const std::filesystem::path& path) 
     shape[k] = int(c.shape[k]);
   }
   vtu.add_point_scalar("mass", c.mass);
+  vtu.add_point_vector("principal_inertia", c.principal_inertia);
   vtu.add_point_integer("shape", shape);
   vtu.add_point_vector("velocity", c.velocity);
   vtu.add_point_vector("angular_velocity", omega);
