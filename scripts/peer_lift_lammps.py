@@ -165,7 +165,7 @@ def main():
     ap.add_argument("run_dir")
     ap.add_argument("work_dir")
     ap.add_argument("--lmp", default="lmp")
-    ap.add_argument("--np", type=int, default=1, help="MPI ranks (1 = no mpirun)")
+    ap.add_argument("--np", type=int, default=1, help="MPI ranks (1 = no mpirun; more was not used in session 13)")
     ap.add_argument("--dry-run", action="store_true", help="write the deck and data, do not run")
     ap.add_argument("--compare-only", action="store_true",
                     help="only compare the finished piles of RUN_DIR and WORK_DIR (after a refit)")
