@@ -59,7 +59,7 @@ using dealii::ParameterHandler;
 // since run.json is written only when the run ends.
 void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation& sim,
                          const GrainSample& sample, double lift_speed, double r_cyl, double h_cyl,
-                         double b, double run_time) {
+                         double b, double column_top, double run_time) {
   auto law = [](const dem::PairParameters& p) {
     dem::io::Json j = dem::io::Json::object();
     j.set("normal_stiffness_N_m", p.normal_stiffness);
@@ -84,7 +84,7 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
   j.set("cylinder_radius_m", r_cyl);
   j.set("cylinder_height_m", h_cyl);
   j.set("largest_bounding_radius_m", b);
-  j.set("column_top_m", dem::highest_sphere_top(sim.system()));
+  j.set("column_top_m", column_top);
   j.set("run_time_after_clearing_s", run_time);
   // Material 0 stands for every fraction: they differ only in density (read_grain_sample).
   j.set("grain_grain", law(sample.materials.pair(0, 0)));
@@ -542,7 +542,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       rec.set("speed_m_s", lift_speed);
       rec.set("diameter_mm", 2e3 * r_cyl);
       rec.set("rms_speed_at_lift_m_s", v_rms);
-      rec.set("column_top_mm", 1e3 * dem::highest_sphere_top(system));
+      const double column_top = dem::highest_sphere_top(system);
+      rec.set("column_top_mm", 1e3 * column_top);
       dir.record("cylinder", rec);
       // The settled column as it stood when the lift began: the common start of a rerun in
       // another code (scripts/peer_lift_lammps.py) and a view of the column in ParaView.
@@ -550,7 +551,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       dem::io::write_clumps_vtu(sim, dir.file("column_clumps.vtu"));
       dir.add_output("column_spheres.vtu");
       dir.add_output("column_clumps.vtu");
-      write_column_record(dir, sim, sample, lift_speed, r_cyl, h_cyl, b, run_time);
+      write_column_record(dir, sim, sample, lift_speed, r_cyl, h_cyl, b, column_top, run_time);
       dir.add_output("column.json");
       move_wall(container_wall, dem::Vec3(0, 0, lift_speed));
       lift = Lift::lifting;
