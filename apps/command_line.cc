@@ -66,7 +66,7 @@ bool stop_for_check(const CommandContext& context, const std::string& built) {
   if (!context.check_only) return false;
   if (root_process())
     std::cout << "anode " << context.command_name << ": " << context.source
-              << ": the parameters parse and the scene builds (" << built << "); nothing was run or written\n";
+              << ": the parameters parse and the set-up succeeds (" << built << "); nothing was run or written\n";
   return true;
 }
 

@@ -159,7 +159,7 @@ TEST(UnitCommandLine, EveryExampleIsListedAndItsSceneBuildsUnderCheck) {
         args.insert(args.end(), e->second.begin(), e->second.end());
       const Result r = anode_in_process(args);
       EXPECT_EQ(r.code, 0) << rel << " (" << it->second << "): " << r.err;
-      EXPECT_NE(r.out.find("the parameters parse and the scene builds"), std::string::npos) << rel << ": " << r.out;
+      EXPECT_NE(r.out.find("the parameters parse and the set-up succeeds"), std::string::npos) << rel << ": " << r.out;
       EXPECT_FALSE(fs::exists(dir / "out_example")) << rel << ": --check wrote its output directory";
       ++checked;
     }
@@ -209,7 +209,7 @@ TEST(UnitCommandLine, CheckStopsEveryCommandBeforeItRunsOrWrites) {
     const Result r = anode_in_process({c.name, "--check", "--out", out.string(), "--quiet"});
     EXPECT_TRUE(r.code == 0 || r.code == 2) << c.name << ": exit " << r.code << "\n" << r.err;
     if (r.code == 0)
-      EXPECT_NE(r.out.find("anode " + c.name + ": embedded defaults: the parameters parse and the scene builds ("),
+      EXPECT_NE(r.out.find("anode " + c.name + ": embedded defaults: the parameters parse and the set-up succeeds ("),
                 std::string::npos) << c.name << ": " << r.out;
     else
       EXPECT_NE(r.err.find("anode " + c.name + ": error: "), std::string::npos) << c.name << ": " << r.err;
