@@ -57,8 +57,13 @@ void declare_contact(ParameterHandler& prm) {
                  "Hertz-Mindlin with Tsuji damping. Both use the Coulomb-limited incremental "
                  "tangential spring.");
   declare_bool(prm, "rolling_resistance", false,
-               "Constant rolling torque mu_r R* |F_n| (off by default: clumps resist rolling by "
-               "shape).");
+               "Rolling resistance with the materials' rolling_friction mu_r (off by default: clumps "
+               "resist rolling by shape); the model is rolling_model.");
+  declare_choice(prm, "rolling_model", "constant_torque", "constant_torque|epsd",
+                 "constant_torque: type A, M_r = -mu_r R* |F_n| along the relative spin (chatters and "
+                 "creeps at O(dt) at rest); epsd: elastic-plastic rolling spring, k_r = k_t R*^2, "
+                 "limited to mu_r R* |F_n| (holds a body at rest by a static moment; linear and hertz "
+                 "contacts only).");
   prm.leave_subsection();
 }
 
@@ -67,6 +72,7 @@ dem::ContactModelChoice read_contact(ParameterHandler& prm) {
   prm.enter_subsection("Contact");
   c.normal = dem::ContactModelChoice::parse_normal(prm.get("normal_model"));
   c.rolling = prm.get_bool("rolling_resistance");
+  c.rolling_model = dem::ContactModelChoice::parse_rolling(prm.get("rolling_model"));
   prm.leave_subsection();
   return c;
 }

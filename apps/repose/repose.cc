@@ -80,6 +80,7 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
                         : st.contact.normal == dem::NormalModel::hertz ? "hertz"
                                                                        : "burgers");
   j.set("rolling_resistance", st.contact.rolling);
+  if (st.contact.rolling) j.set("rolling_model", st.contact.rolling_spring() ? "epsd" : "constant_torque");
   j.set("lift_speed_m_s", lift_speed);
   j.set("cylinder_radius_m", r_cyl);
   j.set("cylinder_height_m", h_cyl);

@@ -116,39 +116,44 @@ TEST(VerificationConservation, UndampedElasticBedEnergy) {
 
 TEST(VerificationConservation, MomentumWithoutWalls) {
   // Frictional, damped collisions in free space: linear and angular momentum (orbital + spin)
-  // are conserved to round-off, since every pair force acts at one contact point.
-  test::Scene scene;
-  Material m = linear_material(0.4, 0.5);
-  m.rolling_friction = 0.05;
-  scene.materials.add(m);
-  scene.finalize();
-  LatticeInsertion how;
-  how.count = 125;
-  how.spacing_factor = 1.02;
-  how.seed = 7;
-  insert_spheres(*scene.system, {Vec3::Zero(), Vec3(0.0105, 0.0105, 0.0105)}, how, 0.7e-3, 1.0e-3, 0);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<real> u(-0.2, 0.2);
-  for (auto& v : scene.system->spheres.velocity) v = Vec3(u(rng), u(rng), u(rng));
-  for (auto& w : scene.system->spheres.angular_velocity) w = Vec3(u(rng), u(rng), u(rng)) * 100;
-  SimulationSettings s;
-  s.gravity = Vec3::Zero();
-  s.time_step = 2e-6;
-  s.contact.rolling = true;
-  Simulation sim(*scene.system, {}, s);
-  sim.setup();
-  const Vec3 p0 = scene.system->linear_momentum(), l0 = scene.system->angular_momentum();
-  const real e0 = scene.system->kinetic_energy();
-  std::size_t contacts_seen = 0;
-  for (int k = 0; k < 20000; ++k) {
-    sim.step();
-    if (k % 10 == 0) contacts_seen += sim.contacts().size();
+  // are conserved to round-off, since every pair force acts at one contact point and every
+  // rolling torque acts on the two bodies with opposite signs (both rolling models).
+  for (const RollingModel rolling : {RollingModel::constant_torque, RollingModel::elastic_plastic_spring}) {
+    SCOPED_TRACE(rolling == RollingModel::constant_torque ? "constant torque" : "rolling spring");
+    test::Scene scene;
+    Material m = linear_material(0.4, 0.5);
+    m.rolling_friction = 0.05;
+    scene.materials.add(m);
+    scene.finalize();
+    LatticeInsertion how;
+    how.count = 125;
+    how.spacing_factor = 1.02;
+    how.seed = 7;
+    insert_spheres(*scene.system, {Vec3::Zero(), Vec3(0.0105, 0.0105, 0.0105)}, how, 0.7e-3, 1.0e-3, 0);
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<real> u(-0.2, 0.2);
+    for (auto& v : scene.system->spheres.velocity) v = Vec3(u(rng), u(rng), u(rng));
+    for (auto& w : scene.system->spheres.angular_velocity) w = Vec3(u(rng), u(rng), u(rng)) * 100;
+    SimulationSettings s;
+    s.gravity = Vec3::Zero();
+    s.time_step = 2e-6;
+    s.contact.rolling = true;
+    s.contact.rolling_model = rolling;
+    Simulation sim(*scene.system, {}, s);
+    sim.setup();
+    const Vec3 p0 = scene.system->linear_momentum(), l0 = scene.system->angular_momentum();
+    const real e0 = scene.system->kinetic_energy();
+    std::size_t contacts_seen = 0;
+    for (int k = 0; k < 20000; ++k) {
+      sim.step();
+      if (k % 10 == 0) contacts_seen += sim.contacts().size();
+    }
+    EXPECT_GT(contacts_seen, 50u);
+    EXPECT_LT(scene.system->kinetic_energy(), 0.9 * e0) << "dissipation expected";
+    const real p_scale = scene.system->total_mass() * 0.2;
+    EXPECT_LT((scene.system->linear_momentum() - p0).norm(), 1e-12 * p_scale);
+    EXPECT_LT((scene.system->angular_momentum() - l0).norm(), 1e-12 * std::max(l0.norm(), p_scale * 0.01));
   }
-  EXPECT_GT(contacts_seen, 50u);
-  EXPECT_LT(scene.system->kinetic_energy(), 0.9 * e0) << "dissipation expected";
-  const real p_scale = scene.system->total_mass() * 0.2;
-  EXPECT_LT((scene.system->linear_momentum() - p0).norm(), 1e-12 * p_scale);
-  EXPECT_LT((scene.system->angular_momentum() - l0).norm(), 1e-12 * std::max(l0.norm(), p_scale * 0.01));
 }
 
 // Cundall's local damping in free flight: the unbalanced force is gravity alone, so a body
@@ -361,9 +366,11 @@ constexpr real rolling_pair_stiffness = 1e5;  // series rule of two 2e5 bodies
 struct RollingBed {
   test::Scene scene;
   std::unique_ptr<Simulation> sim;
-  void start(real theta, real dt, NormalModel normal = NormalModel::linear) {
+  void start(real theta, real dt, NormalModel normal = NormalModel::linear,
+             RollingModel rolling = RollingModel::constant_torque) {
     SimulationSettings s;
     s.contact.normal = normal;
+    s.contact.rolling_model = rolling;
     s.gravity = 9.81 * Vec3(std::sin(theta), 0, -std::cos(theta));
     s.time_step = dt;
     s.contact.rolling = true;
@@ -377,7 +384,8 @@ struct RollingBed {
 /// One sphere of radius R resting on the floor at its equilibrium overlap under gravity tilted
 /// by theta (about y), moving at v0 along x and rolling without slip (w_y = v0 / a).
 std::unique_ptr<RollingBed> rolling_sphere(real radius, real rolling_friction, real theta, real v0, real dt,
-                                           real* arm, NormalModel normal = NormalModel::linear) {
+                                           real* arm, NormalModel normal = NormalModel::linear,
+                                           RollingModel rolling = RollingModel::constant_torque) {
   auto bed = std::make_unique<RollingBed>();
   bed->scene.materials.add(rolling_material(rolling_friction));
   bed->scene.finalize();
@@ -392,7 +400,7 @@ std::unique_ptr<RollingBed> rolling_sphere(real radius, real rolling_friction, r
   bed->scene.system->add_sphere(Vec3(0, 0, radius - delta), radius, 0, Vec3(v0, 0, 0),
                                 Vec3(0, v0 / *arm, 0));
   EXPECT_NEAR(bed->scene.system->spheres.body_mass[0] / mass, 1, 1e-12);
-  bed->start(theta, dt, normal);
+  bed->start(theta, dt, normal, rolling);
   return bed;
 }
 
@@ -644,6 +652,110 @@ TEST(VerificationRolling, SphereOnASlopeIsHeldBelowTanThetaEqualsMuRAndRollsAbov
       std::cout << "creep speed ratio dt / (dt/2): " << creep_speed[0] / creep_speed[1] << '\n';
       EXPECT_GT(creep_speed[0] / creep_speed[1], 1.6) << "the creep is a time-step artefact";
     }
+  }
+}
+
+// ---- Rolling resistance: the elastic-plastic rolling spring (EPSD) of rolling_model.h --------
+// M_r -= k_r w_perp dt, |M_r| <= mu_r R* |F_n,el|, k_r = k_t R*^2. Once the spring has wound up
+// (an elastic angle M_r / k_r) a rolling body feels type A's torque, so the roll-out and the slope
+// acceleration are type A's closed forms; at rest the spring holds a static moment, so a held body
+// stays within its elastic wind-up a M_r / k_r instead of creeping at O(dt) like type A.
+// Sphere of R = 5 mm, mu_r = 0.05, k_t (pair) = 1e5 N/m: k_r = 2.5 N m/rad, M_r = 1.9e-6 N m,
+// a M_r / k_r = 3.9 nm, against type A's creep of 0.25 a M_r dt / I = 3.1 um/s at dt = 1e-5 s.
+TEST(VerificationRolling, ElasticPlasticSpringRollsOutLikeTypeAAndThenHoldsWithoutCreep) {
+  const real R = 5e-3, mu_r = 0.05, v0 = 0.1, g = 9.81, dt = 1e-5;
+  real arm = 0;
+  auto bed = rolling_sphere(R, mu_r, 0, v0, dt, &arm, NormalModel::linear, RollingModel::elastic_plastic_spring);
+  const SphereArrays& s = bed->scene.system->spheres;
+  const real m = s.body_mass[0], inertia = 0.4 * m * R * R, i_contact = inertia + m * arm * arm;
+  const real decel = mu_r * m * g * R * arm / i_contact;
+  const real t_stop = v0 / decel, x_stop = v0 * v0 / (2 * decel);
+  const RollOut r = roll_out(
+      *bed->sim, 0.02, 0.5 * t_stop, t_stop + 0.02, arm, [&] { return s.velocity[0].x(); },
+      [&] { return s.angular_velocity[0].y(); }, [&] { return s.position[0].x(); });
+  const real moment = mu_r * R * m * g, k_r = rolling_pair_stiffness * R * R;
+  const real wind_up = arm * moment / k_r;  // the elastic roll of the spring at the plastic limit
+  // Then at rest for 0.2 s: the displacement stays within the wind-up.
+  const real x0 = s.position[0].x(), t0 = bed->sim->time();
+  real excursion = 0;
+  while (bed->sim->time() < t0 + 0.2) {
+    bed->sim->step();
+    excursion = std::max(excursion, std::abs(s.position[0].x() - x0));
+  }
+  const real drift = s.position[0].x() - x0;
+  const real type_a_creep = 0.25 * arm * moment * dt / inertia * 0.2;  // what type A drifts in 0.2 s
+  std::cout << std::setprecision(6) << "EPSD rolling sphere (mu_r " << mu_r << ", k_r " << k_r
+            << " N m/rad, dt " << dt << " s): stop time / analytic " << r.stop_time / t_stop
+            << ", distance / analytic " << r.distance / x_stop << ", v(t_stop/2) / analytic "
+            << r.velocity_at_half / (v0 - decel * r.half_time) << "; at rest over 0.2 s: drift " << drift
+            << " m, largest excursion " << excursion << " m = " << excursion / wind_up
+            << " a M_r / k_r (type A would drift " << type_a_creep << " m)\n";
+  // The wind-up at the start (w_y = v0 / a from t = 0, spring zero) delays the full torque by
+  // about k_r^-1 M_r / w, a few microseconds of a 0.29 s roll.
+  EXPECT_NEAR(r.stop_time / t_stop, 1, 1e-4);
+  EXPECT_NEAR(r.distance / x_stop, 1, 1e-4);
+  EXPECT_NEAR(r.velocity_at_half / (v0 - decel * r.half_time), 1, 1e-4);
+  EXPECT_LT(r.worst_slip / v0, 1e-6) << "it must roll, not slide";
+  EXPECT_LT(excursion, 2 * wind_up) << "held by the spring: no creep";
+  EXPECT_LT(std::abs(drift), 0.02 * type_a_creep);
+}
+
+// On a slope the spring holds the sphere while tan(theta) < mu_r R / a with a constant moment
+// m g a sin(theta) (displacement within the wind-up, no creep); above, the spring is fully
+// mobilised and the sphere rolls at type A's acceleration g (a sin - mu_r R cos) m a / (I + m a^2).
+TEST(VerificationRolling, ElasticPlasticSpringHoldsASphereOnASlopeBelowTanThetaEqualsMuRAndRollsAbove) {
+  const real R = 5e-3, mu_r = 0.05, g = 9.81, dt = 1e-5;
+  for (const real ratio : {0.5, 0.9, 1.1, 2.0}) {  // tan(theta) / mu_r
+    const real theta = std::atan(ratio * mu_r);
+    real arm = 0;
+    auto bed = rolling_sphere(R, mu_r, theta, 0, dt, &arm, NormalModel::linear, RollingModel::elastic_plastic_spring);
+    const SphereArrays& s = bed->scene.system->spheres;
+    const real m = s.body_mass[0], i_contact = 0.4 * m * R * R + m * arm * arm;
+    bed->sim->run(std::size_t(0.05 / dt));
+    const real x1 = s.position[0].x(), v1 = s.velocity[0].x(), t1 = bed->sim->time();
+    real excursion = 0;
+    while (bed->sim->time() < t1 + 0.25 - 0.5 * dt) {
+      bed->sim->step();
+      excursion = std::max(excursion, std::abs(s.position[0].x() - x1));
+    }
+    const real t = bed->sim->time() - t1;
+    const real k_r = rolling_pair_stiffness * R * R;
+    const real moment = mu_r * R * m * g * std::cos(theta);
+    if (ratio < 1) {
+      const real kick = arm * moment * dt / (0.4 * m * R * R);  // type A's creep scale a M_r dt / I
+      std::cout << std::setprecision(6) << "EPSD slope tan(theta) = " << ratio << " mu_r: held, largest excursion "
+                << excursion << " m = " << excursion / (arm * moment / k_r) << " a M_r / k_r, mean speed "
+                << (s.position[0].x() - x1) / t << " m/s (type A: up to " << kick << ")\n";
+      EXPECT_LT(excursion, 2 * arm * moment / k_r) << ratio;
+      EXPECT_LT(std::abs(s.position[0].x() - x1) / t, 1e-3 * kick) << ratio;
+    } else {
+      const real accel = (s.velocity[0].x() - v1) / t;
+      const real expected = g * (arm * std::sin(theta) - mu_r * R * std::cos(theta)) * m * arm / i_contact;
+      std::cout << std::setprecision(8) << "EPSD slope tan(theta) = " << ratio
+                << " mu_r: acceleration / analytic " << accel / expected << '\n';
+      EXPECT_NEAR(accel / expected, 1, 1e-4) << ratio;
+    }
+  }
+}
+
+// The rolling spring is refused for Burger's contacts (not implemented there), with a message.
+TEST(UnitRolling, ElasticPlasticSpringIsRefusedForBurgersContacts) {
+  ContactModelChoice c;
+  c.rolling = true;
+  c.rolling_model = RollingModel::elastic_plastic_spring;
+  EXPECT_EQ(c.history_size(), CoulombTangential::history_size + ElasticPlasticRollingSpring::history_size);
+  EXPECT_EQ(ContactModelChoice::parse_rolling("epsd"), RollingModel::elastic_plastic_spring);
+  EXPECT_EQ(ContactModelChoice::parse_rolling("constant_torque"), RollingModel::constant_torque);
+  EXPECT_THROW(ContactModelChoice::parse_rolling("sds"), InputError);
+  c.normal = NormalModel::burgers;
+  MaterialTable t;  // every pair takes the Burger's default: refused before its parameters are read
+  t.add(linear_material(0.5, 0.5));
+  t.finalize();
+  try {
+    (void)c.history_size(t);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("epsd"), std::string::npos) << e.what();
   }
 }
 

@@ -15,8 +15,17 @@ NormalModel ContactModelChoice::parse_normal(const std::string& name) {
   throw InputError(cat("unknown normal contact model '", name, "': expected linear, hertz or burgers"));
 }
 
+RollingModel ContactModelChoice::parse_rolling(const std::string& name) {
+  if (name == "constant_torque") return RollingModel::constant_torque;
+  if (name == "epsd") return RollingModel::elastic_plastic_spring;
+  throw InputError(cat("unknown rolling resistance model '", name, "': expected constant_torque or epsd"));
+}
+
 std::size_t ContactModelChoice::history_size(const MaterialTable& materials) const {
   if (!uses_burgers(materials)) return history_size();
+  if (rolling_spring())
+    throw InputError("the rolling spring (rolling_model = epsd) is not implemented for Burger's contacts: "
+                     "choose rolling_model = constant_torque");
   for (std::size_t a = 0; a < materials.size(); ++a)
     for (std::size_t b = 0; b < materials.size(); ++b) {
       const PairParameters& p = materials.pair(a, b);
@@ -46,7 +55,8 @@ real burgers_critical_time_step(const MaterialTable& materials, NormalModel defa
 std::string ContactModelChoice::describe() const {
   const char* names[] = {"linear spring-dashpot", "Hertz-Mindlin", "pairwise", "Burger's viscoelastic"};
   return std::string(names[int(normal)]) +
-         " + Coulomb tangential spring" + (rolling ? " + constant rolling torque" : "");
+         " + Coulomb tangential spring" +
+         (rolling_spring() ? " + elastic-plastic rolling spring" : rolling ? " + constant rolling torque" : "");
 }
 
 }  // namespace dem

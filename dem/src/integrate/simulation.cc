@@ -46,6 +46,17 @@ int team_size() {
 // (static dispatch in the hot loop, style G3). Pairwise model overrides take the branching law.
 template <class F>
 void with_law(const ContactModelChoice& c, const MaterialTable& materials, F&& f) {
+  if (c.rolling_spring()) {  // elastic laws only: history_size(materials) refuses Burger's pairs
+    if (c.uses_burgers(materials))
+      throw InputError("the rolling spring (epsd) is not implemented for Burger's contacts");
+    if (materials.has_pairwise_models())
+      f(PairwiseContactLaw<true, false, true>{c.normal});
+    else if (c.normal == NormalModel::hertz)
+      f(ContactLaw<HertzMindlin, true, true>{});
+    else
+      f(ContactLaw<LinearSpringDashpot, true, true>{});
+    return;
+  }
   if (c.uses_burgers(materials)) {  // Burger's pitch contacts (alone, or mixed with elastic pairs)
     const bool only_burgers = materials.all_pairs_use(NormalModel::burgers, c.normal);
     if (only_burgers && c.rolling)

@@ -145,17 +145,6 @@ struct BurgersContactLaw {
       out.rolling_torque = ConstantRollingTorque::torque(g, k, std::max(fn, real(0)), p.rolling_friction);
     return out;
   }
-
- private:
-  static void rotate_into_plane(const Vec3& normal, Vec3& v) {
-    const real length2 = v.squaredNorm();
-    if (length2 == 0) return;
-    const real along = v.dot(normal);
-    if (along * along <= 1e-14 * length2) return;
-    v -= along * normal;
-    const real projected2 = length2 - along * along;
-    if (projected2 > 0) v *= std::sqrt(length2 / projected2);
-  }
 };
 
 }  // namespace dem

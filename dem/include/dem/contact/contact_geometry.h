@@ -1,6 +1,8 @@
 #pragma once
 // What a contact law sees: geometry and kinematics of one contact, passed as const structs
 // (style G2). The law never knows whether the other body is a sphere or a wall.
+#include <cmath>
+
 #include "dem/core/types.h"
 
 namespace dem {
@@ -25,5 +27,18 @@ struct ContactForce {
   Vec3 rolling_torque = Vec3::Zero();
   real normal_force = 0;  ///< signed normal component (positive = repulsive) [N]
 };
+
+/// Turns a history vector into the tangent plane of the current normal, keeping its length: the
+/// normal turns a little each step, and a spring stored in the old plane would gain a normal part.
+/// Skipped when the normal part is below round-off.
+inline void rotate_into_plane(const Vec3& normal, Vec3& v) {
+  const real length2 = v.squaredNorm();
+  if (length2 == 0) return;
+  const real along = v.dot(normal);
+  if (along * along <= 1e-14 * length2) return;
+  v -= along * normal;
+  const real projected2 = length2 - along * along;
+  if (projected2 > 0) v *= std::sqrt(length2 / projected2);
+}
 
 }  // namespace dem

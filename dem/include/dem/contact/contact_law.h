@@ -14,9 +14,13 @@
 
 namespace dem {
 
-template <class Normal, bool with_rolling>
+/// `rolling_spring` selects the elastic-plastic rolling spring instead of the constant torque
+/// (with `with_rolling` only); its moment follows the tangential spring in the history.
+template <class Normal, bool with_rolling, bool rolling_spring = false>
 struct ContactLaw {
-  static constexpr std::size_t history_size = CoulombTangential::history_size;
+  static_assert(with_rolling || !rolling_spring, "the rolling spring is a rolling-resistance model");
+  static constexpr std::size_t history_size =
+      CoulombTangential::history_size + (rolling_spring ? ElasticPlasticRollingSpring::history_size : 0);
 
   /// Evaluates the contact; `history` holds history_size doubles owned by this contact.
   [[gnu::always_inline]] ContactForce operator()(const ContactGeometry& g,
@@ -36,7 +40,11 @@ struct ContactLaw {
                                              p.friction, k.dt, history);
     out.normal_force = fn;
     out.force = fn * g.normal + ft;
-    if constexpr (with_rolling)
+    if constexpr (rolling_spring)
+      out.rolling_torque = ElasticPlasticRollingSpring::torque(g, k, s.elastic_force, s.tangential_stiffness,
+                                                               p.rolling_friction,
+                                                               history + CoulombTangential::history_size);
+    else if constexpr (with_rolling)
       out.rolling_torque = ConstantRollingTorque::torque(g, k, s.elastic_force, p.rolling_friction);
     return out;
   }
@@ -47,11 +55,17 @@ struct ContactLaw {
 struct ContactModelChoice {
   NormalModel normal = NormalModel::linear;
   bool rolling = false;
-  /// History stride of the elastic laws (Coulomb spring).
-  std::size_t history_size() const { return CoulombTangential::history_size; }
+  RollingModel rolling_model = RollingModel::constant_torque;  ///< which, if `rolling`
+  /// True if the contacts carry the elastic-plastic rolling spring.
+  bool rolling_spring() const { return rolling && rolling_model == RollingModel::elastic_plastic_spring; }
+  /// History stride of the elastic laws (Coulomb spring, and the rolling spring if chosen).
+  std::size_t history_size() const {
+    return CoulombTangential::history_size + (rolling_spring() ? ElasticPlasticRollingSpring::history_size : 0);
+  }
   /// History stride of the law dispatched for `materials`: the largest of the laws in use
   /// (Burger's contacts need 9 doubles, elastic ones 3; mixed pairs share the stride 9).
-  /// Throws InputError if a Burger's pair (or a Burger's default) lacks parameters.
+  /// Throws InputError if a Burger's pair (or a Burger's default) lacks parameters, or if
+  /// Burger's contacts are combined with the rolling spring (not implemented for them).
   std::size_t history_size(const MaterialTable& materials) const;
   /// True if some contact pair uses the Burger's law.
   bool uses_burgers(const MaterialTable& materials) const {
@@ -60,6 +74,8 @@ struct ContactModelChoice {
   /// "linear", "hertz" or "burgers"; throws InputError listing the valid names otherwise.
   static NormalModel parse_normal(const std::string& name);
   static std::vector<std::string> normal_names() { return {"linear", "hertz", "burgers"}; }
+  /// "constant_torque" (type A) or "epsd" (the elastic-plastic spring); throws InputError otherwise.
+  static RollingModel parse_rolling(const std::string& name);
   std::string describe() const;
 };
 
@@ -72,10 +88,12 @@ real burgers_critical_time_step(const MaterialTable& materials, NormalModel defa
 /// Evaluates whichever normal model each material pair selected (the pair's own, or the
 /// default): one predictable branch per contact, used only when pairs differ.
 /// With `with_burgers`, Burger's pairs are evaluated too and the stride is the Burger's one.
-template <bool with_rolling, bool with_burgers = false>
+template <bool with_rolling, bool with_burgers = false, bool rolling_spring = false>
 struct PairwiseContactLaw {
+  static_assert(!(with_burgers && rolling_spring), "Burger's contacts have no rolling spring");
   static constexpr std::size_t history_size =
-      with_burgers ? BurgersContactLaw<with_rolling>::history_size : CoulombTangential::history_size;
+      with_burgers ? BurgersContactLaw<with_rolling>::history_size
+                   : ContactLaw<LinearSpringDashpot, with_rolling, rolling_spring>::history_size;
   NormalModel default_model;
   ContactForce operator()(const ContactGeometry& g, const ContactKinematics& k,
                           const PairParameters& p, real* history) const {
@@ -83,8 +101,8 @@ struct PairwiseContactLaw {
     if constexpr (with_burgers)
       if (m == NormalModel::burgers) return BurgersContactLaw<with_rolling>::evaluate(g, k, p, history);
     if (m == NormalModel::hertz)
-      return ContactLaw<HertzMindlin, with_rolling>::evaluate(g, k, p, history);
-    return ContactLaw<LinearSpringDashpot, with_rolling>::evaluate(g, k, p, history);
+      return ContactLaw<HertzMindlin, with_rolling, rolling_spring>::evaluate(g, k, p, history);
+    return ContactLaw<LinearSpringDashpot, with_rolling, rolling_spring>::evaluate(g, k, p, history);
   }
 };
 
