@@ -63,7 +63,8 @@ struct ContactModelChoice {
     return CoulombTangential::history_size + (rolling_spring() ? ElasticPlasticRollingSpring::history_size : 0);
   }
   /// History stride of the law dispatched for `materials`: the largest of the laws in use
-  /// (Burger's contacts need 9 doubles, elastic ones 3; mixed pairs share the stride 9).
+  /// (Burger's contacts need 9 doubles, elastic ones 3, or 6 with the rolling spring; mixed
+  /// pairs share the stride 9).
   /// Throws InputError if a Burger's pair (or a Burger's default) lacks parameters, or if
   /// Burger's contacts are combined with the rolling spring (not implemented for them).
   std::size_t history_size(const MaterialTable& materials) const;
