@@ -596,6 +596,32 @@ TEST(VerificationRolling, TypeAChatterAtRestIsBoundedByOneTorqueStep) {
   EXPECT_NEAR(creeps[0] / creeps[1], 2, 0.5);
 }
 
+/// A sphere released at rest on the slope theta: 0.05 s to settle, then 0.25 s measured, calling
+/// `each_step(spheres, run)` after every step of the measured part (`run` then holds the arm, the
+/// masses and the state at the start of it). Returns that, with the measured duration.
+struct SlopeRun {
+  std::unique_ptr<RollingBed> bed;
+  real arm = 0, mass = 0, i_contact = 0, x1 = 0, v1 = 0, duration = 0;
+};
+template <class F>
+SlopeRun run_on_slope(real radius, real rolling_friction, real theta, real dt, RollingModel model, F each_step) {
+  SlopeRun r;
+  r.bed = rolling_sphere(radius, rolling_friction, theta, 0, dt, &r.arm, NormalModel::linear, model);
+  const SphereArrays& s = r.bed->scene.system->spheres;
+  r.mass = s.body_mass[0];
+  r.i_contact = 0.4 * r.mass * radius * radius + r.mass * r.arm * r.arm;
+  r.bed->sim->run(std::size_t(0.05 / dt));
+  r.x1 = s.position[0].x();
+  r.v1 = s.velocity[0].x();
+  const real t1 = r.bed->sim->time();
+  while (r.bed->sim->time() < t1 + 0.25 - 0.5 * dt) {
+    r.bed->sim->step();
+    each_step(s, r);
+  }
+  r.duration = r.bed->sim->time() - t1;
+  return r;
+}
+
 // On a slope the rolling torque holds a sphere at rest while tan(theta) < mu_r R / a (the
 // gravity torque about the contact point m g sin(theta) a is below mu_r R m g cos(theta)); above,
 // the sphere rolls without slip at g (a sin(theta) - mu_r R cos(theta)) m a / (I + m a^2)
@@ -611,18 +637,14 @@ TEST(VerificationRolling, SphereOnASlopeIsHeldBelowTanThetaEqualsMuRAndRollsAbov
     int run = 0;
     for (const real dt : {1e-5, 5e-6}) {
       if (ratio != 0.5 && run > 0) break;  // the time-step convergence of the creep: one angle
-      real arm = 0;
-      auto bed = rolling_sphere(R, mu_r, theta, 0, dt, &arm);
-      const SphereArrays& s = bed->scene.system->spheres;
-      const real m = s.body_mass[0], i_contact = 0.4 * m * R * R + m * arm * arm;
-      bed->sim->run(std::size_t(0.05 / dt));
-      const real x1 = s.position[0].x(), v1 = s.velocity[0].x(), t1 = bed->sim->time();
       real worst_slip = 0;
-      while (bed->sim->time() < t1 + 0.25 - 0.5 * dt) {
-        bed->sim->step();
-        worst_slip = std::max(worst_slip, std::abs(s.velocity[0].x() - s.angular_velocity[0].y() * arm));
-      }
-      const real t = bed->sim->time() - t1;
+      const SlopeRun sr = run_on_slope(R, mu_r, theta, dt, RollingModel::constant_torque,
+                                       [&](const SphereArrays& s, const SlopeRun& r) {
+                                         worst_slip = std::max(worst_slip, std::abs(s.velocity[0].x() -
+                                                                                    s.angular_velocity[0].y() * r.arm));
+                                       });
+      const SphereArrays& s = sr.bed->scene.system->spheres;
+      const real m = sr.mass, i_contact = sr.i_contact, arm = sr.arm, x1 = sr.x1, v1 = sr.v1, t = sr.duration;
       const real accel = (s.velocity[0].x() - v1) / t;
       const real expected = g * (arm * std::sin(theta) - mu_r * R * std::cos(theta)) * m * arm / i_contact;
       if (ratio < 1) {
@@ -707,18 +729,13 @@ TEST(VerificationRolling, ElasticPlasticSpringHoldsASphereOnASlopeBelowTanThetaE
   const real R = 5e-3, mu_r = 0.05, g = 9.81, dt = 1e-5;
   for (const real ratio : {0.5, 0.9, 1.1, 2.0}) {  // tan(theta) / mu_r
     const real theta = std::atan(ratio * mu_r);
-    real arm = 0;
-    auto bed = rolling_sphere(R, mu_r, theta, 0, dt, &arm, NormalModel::linear, RollingModel::elastic_plastic_spring);
-    const SphereArrays& s = bed->scene.system->spheres;
-    const real m = s.body_mass[0], i_contact = 0.4 * m * R * R + m * arm * arm;
-    bed->sim->run(std::size_t(0.05 / dt));
-    const real x1 = s.position[0].x(), v1 = s.velocity[0].x(), t1 = bed->sim->time();
     real excursion = 0;
-    while (bed->sim->time() < t1 + 0.25 - 0.5 * dt) {
-      bed->sim->step();
-      excursion = std::max(excursion, std::abs(s.position[0].x() - x1));
-    }
-    const real t = bed->sim->time() - t1;
+    const SlopeRun sr = run_on_slope(R, mu_r, theta, dt, RollingModel::elastic_plastic_spring,
+                                     [&](const SphereArrays& s, const SlopeRun& r) {
+                                       excursion = std::max(excursion, std::abs(s.position[0].x() - r.x1));
+                                     });
+    const SphereArrays& s = sr.bed->scene.system->spheres;
+    const real m = sr.mass, i_contact = sr.i_contact, arm = sr.arm, x1 = sr.x1, v1 = sr.v1, t = sr.duration;
     const real k_r = rolling_pair_stiffness * R * R;
     const real moment = mu_r * R * m * g * std::cos(theta);
     if (ratio < 1) {
