@@ -46,9 +46,9 @@ int team_size() {
 // (static dispatch in the hot loop, style G3). Pairwise model overrides take the branching law.
 template <class F>
 void with_law(const ContactModelChoice& c, const MaterialTable& materials, F&& f) {
-  if (c.rolling_spring()) {  // elastic laws only: history_size(materials) refuses Burger's pairs
-    if (c.uses_burgers(materials))
-      throw InputError("the rolling spring (epsd) is not implemented for Burger's contacts");
+  // The rolling spring exists for the elastic laws only: setup's history_size(materials) has
+  // already refused it with Burger's pairs, so it is not checked again on every step here.
+  if (c.rolling_spring()) {
     if (materials.has_pairwise_models())
       f(PairwiseContactLaw<true, false, true>{c.normal});
     else if (c.normal == NormalModel::hertz)
