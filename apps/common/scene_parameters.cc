@@ -26,6 +26,10 @@ void declare_material(ParameterHandler& prm, const std::string& section,
   declare_real(prm, "rolling_friction", d.rolling_friction, 0, 10,
                "Rolling resistance coefficient mu_r [-]; 0 switches it off (used only if "
                "Contact/rolling_resistance is true).");
+  declare_real(prm, "rolling_damping_ratio", d.rolling_damping_ratio, 0, 10,
+               "Damping ratio eta_r of the rolling spring's dashpot [-] (Contact/rolling_model = epsd "
+               "only; Ai et al. 2011 type C; none once the spring is fully mobilised); 0 = the spring "
+               "alone.");
   declare_real(prm, "tangential_damping_ratio", d.tangential_damping_ratio, 0, 10,
                "Tangential dashpot relative to the normal one, c_t/c_n [-].");
   prm.leave_subsection();
@@ -44,6 +48,7 @@ dem::Material read_material(ParameterHandler& prm, const std::string& section,
   m.friction = prm.get_double("friction");
   m.restitution = prm.get_double("restitution");
   m.rolling_friction = prm.get_double("rolling_friction");
+  m.rolling_damping_ratio = prm.get_double("rolling_damping_ratio");
   m.tangential_damping_ratio = prm.get_double("tangential_damping_ratio");
   prm.leave_subsection();
   m.validate();
@@ -62,8 +67,8 @@ void declare_contact(ParameterHandler& prm) {
   declare_choice(prm, "rolling_model", "constant_torque", "constant_torque|epsd",
                  "constant_torque: type A, M_r = -mu_r R* |F_n| along the relative spin (chatters and "
                  "creeps at O(dt) at rest); epsd: elastic-plastic rolling spring, k_r = k_t R*^2, "
-                 "limited to mu_r R* |F_n| (holds a body at rest by a static moment; linear and hertz "
-                 "contacts only).");
+                 "limited to mu_r R* |F_n|, with the materials' rolling_damping_ratio as its dashpot "
+                 "(holds a body at rest by a static moment; linear and hertz contacts only).");
   prm.leave_subsection();
 }
 

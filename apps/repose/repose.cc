@@ -67,6 +67,7 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
     j.set("friction", p.friction);
     j.set("restitution", p.restitution);
     j.set("rolling_friction", p.rolling_friction);
+    j.set("rolling_damping_ratio", p.rolling_damping_ratio);
     j.set("tangential_damping_ratio", p.tangential_damping_ratio);
     return j;
   };
@@ -76,11 +77,9 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
   j.set("time_step_s", st.time_step);
   j.set("gravity_m_s2", std::abs(st.gravity.z()));
   j.set("local_damping", st.local_damping);
-  j.set("normal_model", st.contact.normal == dem::NormalModel::linear  ? "linear"
-                        : st.contact.normal == dem::NormalModel::hertz ? "hertz"
-                                                                       : "burgers");
+  j.set("normal_model", dem::ContactModelChoice::normal_name(st.contact.normal));
   j.set("rolling_resistance", st.contact.rolling);
-  if (st.contact.rolling) j.set("rolling_model", st.contact.rolling_spring() ? "epsd" : "constant_torque");
+  if (st.contact.rolling) j.set("rolling_model", dem::ContactModelChoice::rolling_name(st.contact.rolling_model));
   j.set("lift_speed_m_s", lift_speed);
   j.set("cylinder_radius_m", r_cyl);
   j.set("cylinder_height_m", h_cyl);

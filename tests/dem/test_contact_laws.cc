@@ -134,6 +134,10 @@ TEST(UnitContactLaw, RollingTorqueOpposesRelativeSpin) {
 TEST(UnitContactLaw, ParseNames) {
   EXPECT_EQ(ContactModelChoice::parse_normal("hertz"), NormalModel::hertz);
   EXPECT_THROW(ContactModelChoice::parse_normal("jkr"), InputError);
+  for (const NormalModel m : {NormalModel::linear, NormalModel::hertz, NormalModel::burgers})
+    EXPECT_EQ(ContactModelChoice::parse_normal(ContactModelChoice::normal_name(m)), m);
+  for (const RollingModel m : {RollingModel::constant_torque, RollingModel::elastic_plastic_spring})
+    EXPECT_EQ(ContactModelChoice::parse_rolling(ContactModelChoice::rolling_name(m)), m);
 }
 
 }  // namespace

@@ -755,6 +755,111 @@ TEST(VerificationRolling, ElasticPlasticSpringHoldsASphereOnASlopeBelowTanThetaE
   }
 }
 
+// The spring-dashpot on its own (Ai et al. 2011 type C): a rotor of the law's inertia
+// I_r = 1.4 m* R*^2 on the moment alone, I_r phi'' = -k_r phi - C_r phi', is the damped oscillator
+// of ratio eta_r: successive peaks of the spring moment fall by exp(-2 pi eta / sqrt(1 - eta^2))
+// and come every 2 pi / (omega_n sqrt(1 - eta^2)), omega_n = sqrt(k_r / I_r). Integrated as the
+// simulation does (the law's spring update, then omega += M dt / I), 4000 steps a period.
+// Fully mobilised (Ai's f = 0) the moment is the plastic limit alone, without the dashpot.
+TEST(VerificationRolling, ElasticPlasticSpringDashpotRingsDownAtItsDampingRatio) {
+  const real r_star = 2.5e-3, m_star = 4e-4, k_t = 1e5, k_r = k_t * r_star * r_star;
+  const real i_r = 1.4 * m_star * r_star * r_star, omega_n = std::sqrt(k_r / i_r);
+  const ContactGeometry g{Vec3::UnitZ(), 1e-6, r_star, m_star};
+  for (const real eta : {0.0, 0.1, 0.3}) {
+    const real omega_d = omega_n * std::sqrt(1 - eta * eta), dt = 2 * pi / omega_d / 4000;
+    real history[3] = {0, 0, 0};
+    real spin = 1.0, previous = 0, before = 0;  // the moment two steps back and one step back
+    std::vector<std::pair<real, real>> peaks;       // (time, moment) of the positive maxima
+    for (int step = 0; step < 16000; ++step) {
+      const ContactKinematics k{Vec3::Zero(), Vec3(0, spin, 0), dt};
+      const Vec3 m = ElasticPlasticRollingSpring::torque(g, k, 1.0, k_t, 1e3, eta, history);
+      spin += m.y() / i_r * dt;
+      const real spring = -history[1];  // positive while wound forward
+      if (step >= 2 && previous > before && previous >= spring && previous > 0) {
+        // parabola through the three samples: the peak between steps
+        const real curvature = before - 2 * previous + spring, shift = 0.5 * (before - spring) / curvature;
+        peaks.emplace_back((step - 1 + shift) * dt, previous - 0.25 * (before - spring) * shift);
+      }
+      before = previous;
+      previous = spring;
+    }
+    ASSERT_GE(peaks.size(), 3u) << eta;
+    const real ratio = peaks[2].second / peaks[1].second, period = peaks[2].first - peaks[1].first;
+    const real expected_ratio = std::exp(-2 * pi * eta / std::sqrt(1 - eta * eta));
+    std::cout << std::setprecision(8) << "EPSD dashpot eta_r " << eta << ": peak ratio " << ratio << " (analytic "
+              << expected_ratio << "), period * omega_d / 2 pi " << period * omega_d / (2 * pi) << '\n';
+    EXPECT_NEAR(ratio / expected_ratio, 1, 1e-3) << eta;
+    EXPECT_NEAR(period * omega_d / (2 * pi), 1, 1e-3) << eta;
+  }
+  // Fully mobilised: the spring sits at the limit mu_r R* |F_n| and no dashpot is added.
+  real history[3] = {0, 0, 0};
+  const ContactKinematics fast{Vec3::Zero(), Vec3(0, 1e3, 0), 1e-5};
+  const real limit = 0.1 * r_star * 2.0;
+  Vec3 m;
+  for (int step = 0; step < 10; ++step) m = ElasticPlasticRollingSpring::torque(g, fast, 2.0, k_t, 0.1, 0.3, history);
+  EXPECT_NEAR(m.y() / limit, -1, 1e-12);
+  EXPECT_NEAR(m.x(), 0, 1e-18);
+}
+
+// A sphere rocking on the floor under its rolling spring (and the tangential spring that keeps its
+// contact point): elastic collisions, no tangential dashpot, far below the Coulomb and rolling
+// limits. The energy balance E(t) + int C_r |omega_perp|^2 dt = E(0) holds, with E the kinetic,
+// gravitational and elastic energy including the rolling spring's M^2 / (2 k_r). Undamped
+// (eta_r = 0) the error is the integrator's, second order in dt; damped (eta_r = 0.3) the
+// explicit dashpot (it sees the spin at the start of the step) makes it first order.
+TEST(VerificationConservation, RollingSpringEnergyBalanceOfARockingSphere) {
+  const real R = 5e-3, duration = 0.02;
+  for (const real eta : {0.0, 0.3}) {
+    real worst[2] = {0, 0};
+    for (int level = 0; level < 2; ++level) {
+      const real dt = level == 0 ? 2e-6 : 1e-6;  // 180 and 360 steps per rocking period
+      RollingBed bed;
+      Material m = rolling_material(1.0);
+      m.restitution = 1.0;  // no normal dashpot
+      m.tangential_damping_ratio = 0;
+      m.rolling_damping_ratio = eta;
+      bed.scene.materials.add(m);
+      bed.scene.finalize();
+      const real mass = 1500 * four_thirds * pi * R * R * R, delta = mass * 9.81 / rolling_pair_stiffness;
+      // rad/s: a rocking of about 1 urad, k_r phi about 7 % of the limit mu_r R m g (elastic throughout)
+      const real spin0 = 0.02;
+      bed.scene.system->add_sphere(Vec3(0, 0, R - delta), R, 0, Vec3::Zero(), Vec3(0, spin0, 0));
+      bed.start(0, dt, NormalModel::linear, RollingModel::elastic_plastic_spring);
+      Simulation& sim = *bed.sim;
+      const SphereArrays& s = bed.scene.system->spheres;
+      auto energy = [&] { return bed.scene.system->kinetic_energy() + sim.gravitational_energy() + sim.elastic_energy(); };
+      const real e0 = energy(), rocking = 0.5 * (0.4 * mass * R * R) * spin0 * spin0;
+      const real c_r = 2 * eta * R * R * std::sqrt(1.4 * mass * rolling_pair_stiffness);
+      const real k_r = rolling_pair_stiffness * R * R;
+      real dissipated = 0, angle = 0, largest_rolling_energy = 0;
+      for (int step = 0; step < int(duration / dt); ++step) {
+        const Vec3 w0 = s.angular_velocity[0];
+        sim.step();
+        const Vec3 w = 0.5 * (w0 + s.angular_velocity[0]);
+        dissipated += c_r * (w.x() * w.x() + w.y() * w.y()) * dt;
+        worst[level] = std::max(worst[level], std::abs(energy() + dissipated - e0) / rocking);
+        angle += w.y() * dt;  // the spring's wind-up (elastic throughout), for its share of E
+        largest_rolling_energy = std::max(largest_rolling_energy, 0.5 * k_r * angle * angle);
+      }
+      std::cout << std::setprecision(6) << "rocking sphere, eta_r " << eta << ", dt " << dt
+                << " s: rolling spring up to " << largest_rolling_energy / rocking
+                << " of the rocking energy, dashpot took " << dissipated / rocking << " of it, worst |E + D - E0| "
+                << worst[level] << " of it\n";
+      EXPECT_GT(largest_rolling_energy, 0.1 * rocking) << "the rolling spring must hold a share of the energy";
+      if (eta > 0) EXPECT_GT(dissipated, 0.9 * rocking);
+    }
+    const real order = std::log2(worst[0] / worst[1]);
+    std::cout << "  convergence order of the balance error: " << order << '\n';
+    if (eta == 0) {
+      EXPECT_LT(worst[0], 5e-3);
+      EXPECT_GT(order, 1.8);
+    } else {
+      EXPECT_LT(worst[0], 0.05);
+      EXPECT_GT(order, 0.9);
+    }
+  }
+}
+
 // The rolling spring is refused for Burger's contacts (not implemented there), with a message.
 TEST(UnitRolling, ElasticPlasticSpringIsRefusedForBurgersContacts) {
   ContactModelChoice c;

@@ -21,6 +21,20 @@ RollingModel ContactModelChoice::parse_rolling(const std::string& name) {
   throw InputError(cat("unknown rolling resistance model '", name, "': expected constant_torque or epsd"));
 }
 
+std::string ContactModelChoice::normal_name(NormalModel m) {
+  switch (m) {
+    case NormalModel::linear: return LinearSpringDashpot::name;
+    case NormalModel::hertz: return HertzMindlin::name;
+    case NormalModel::burgers: return BurgersContactLaw<false>::name;
+    case NormalModel::pair_default: break;
+  }
+  return "pair_default";
+}
+
+std::string ContactModelChoice::rolling_name(RollingModel m) {
+  return m == RollingModel::elastic_plastic_spring ? "epsd" : "constant_torque";
+}
+
 std::size_t ContactModelChoice::history_size(const MaterialTable& materials) const {
   if (!uses_burgers(materials)) return history_size();
   if (rolling_spring())

@@ -746,11 +746,17 @@ real Simulation::elastic_energy() const {
   auto model_of = [&](const PairParameters& p) {
     return p.normal_model == NormalModel::pair_default ? settings_.contact.normal : p.normal_model;
   };
-  auto spring = [&](const PairParameters& p, real overlap, const real* h) {
+  const bool rolling_spring = settings_.contact.rolling_spring();
+  auto spring = [&](const PairParameters& p, const ContactGeometry& g, const real* h) {
     if (model_of(p) == NormalModel::linear) {
       const Vec3 xi(h[0], h[1], h[2]);
-      return 0.5 * p.normal_stiffness * overlap * overlap +
-             0.5 * p.tangential_stiffness * xi.squaredNorm();
+      real e = 0.5 * p.normal_stiffness * g.overlap * g.overlap + 0.5 * p.tangential_stiffness * xi.squaredNorm();
+      if (rolling_spring && p.tangential_stiffness > 0) {  // M^2 / (2 k_r), k_r = k_t R*^2
+        const Vec3 moment(h[3], h[4], h[5]);
+        const real r = g.effective_radius;
+        e += 0.5 * moment.squaredNorm() / (p.tangential_stiffness * r * r);
+      }
+      return e;
     }
     return 0.0;  // Hertz: normal part added by the caller
   };
@@ -759,7 +765,7 @@ real Simulation::elastic_energy() const {
     PairState st;
     if (!pair_state(s, i, j, 0.0, st)) continue;
     const auto& pp = materials.pair(s.material[i], s.material[j]);
-    e += spring(pp, st.geometry.overlap, &nl.history()[p * hs]);
+    e += spring(pp, st.geometry, &nl.history()[p * hs]);
     if (model_of(pp) == NormalModel::hertz)
       e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
            std::pow(st.geometry.overlap, 2.5);
@@ -770,7 +776,7 @@ real Simulation::elastic_energy() const {
       WallState st;
       if (!wall_state(s, walls_[w], candidates[k], 0.0, st)) continue;
       const auto& pp = materials.pair(s.material[candidates[k]], walls_[w].material());
-      e += spring(pp, st.geometry.overlap, &nl.wall_history(w)[k * hs]);
+      e += spring(pp, st.geometry, &nl.wall_history(w)[k * hs]);
       if (model_of(pp) == NormalModel::hertz)
         e += 0.4 * four_thirds * pp.effective_modulus * std::sqrt(st.geometry.effective_radius) *
              std::pow(st.geometry.overlap, 2.5);

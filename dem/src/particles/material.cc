@@ -46,6 +46,7 @@ void Material::validate() const {
   check_range(name, "friction", friction, 0, 10);
   check_range(name, "restitution", restitution, 0, 1, true);
   check_range(name, "rolling_friction", rolling_friction, 0, 10);
+  check_range(name, "rolling_damping_ratio", rolling_damping_ratio, 0, 10);
   check_range(name, "tangential_damping_ratio", tangential_damping_ratio, 0, 10);
   if (burgers) {
     const std::pair<const char*, const BurgersElements*> directions[] = {{"normal", &burgers->normal},
@@ -135,6 +136,7 @@ void MaterialTable::finalize() {
       p.friction = 0.5 * (A.friction + B.friction);
       p.restitution = 0.5 * (A.restitution + B.restitution);
       p.rolling_friction = 0.5 * (A.rolling_friction + B.rolling_friction);
+      p.rolling_damping_ratio = 0.5 * (A.rolling_damping_ratio + B.rolling_damping_ratio);
       p.tangential_damping_ratio = 0.5 * (A.tangential_damping_ratio + B.tangential_damping_ratio);
       // Burger's pairs (thesis fig. 8.1): pitch-pitch and coke-pitch viscoelastic, coke-coke elastic.
       if (A.burgers && B.burgers) {

@@ -42,7 +42,7 @@ struct ContactLaw {
     out.force = fn * g.normal + ft;
     if constexpr (rolling_spring)
       out.rolling_torque = ElasticPlasticRollingSpring::torque(g, k, s.elastic_force, s.tangential_stiffness,
-                                                               p.rolling_friction,
+                                                               p.rolling_friction, p.rolling_damping_ratio,
                                                                history + CoulombTangential::history_size);
     else if constexpr (with_rolling)
       out.rolling_torque = ConstantRollingTorque::torque(g, k, s.elastic_force, p.rolling_friction);
@@ -77,6 +77,9 @@ struct ContactModelChoice {
   static std::vector<std::string> normal_names() { return {"linear", "hertz", "burgers"}; }
   /// "constant_torque" (type A) or "epsd" (the elastic-plastic spring); throws InputError otherwise.
   static RollingModel parse_rolling(const std::string& name);
+  /// The names parse_normal and parse_rolling read (for records such as run.json).
+  static std::string normal_name(NormalModel m);
+  static std::string rolling_name(RollingModel m);
   std::string describe() const;
 };
 

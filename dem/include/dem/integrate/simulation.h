@@ -78,7 +78,7 @@ class Simulation {
   std::vector<ContactRecord> contacts() const;
   /// Number of touching contacts per sphere (pairs within one clump excluded; walls counted).
   std::vector<int> coordination() const;
-  /// Potential energy stored in normal and tangential springs (linear law) [J].
+  /// Potential energy stored in normal, tangential and rolling springs (linear law) [J].
   real elastic_energy() const;
   /// Gravitational potential energy -sum m g.x [J].
   real gravitational_energy() const;

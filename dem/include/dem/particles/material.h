@@ -22,6 +22,7 @@ struct Material {
   real friction = 0.5;                 ///< Coulomb coefficient mu [-]
   real restitution = 0.5;              ///< coefficient of restitution e in (0, 1]
   real rolling_friction = 0.0;         ///< rolling resistance coefficient mu_r [-] (0 = off)
+  real rolling_damping_ratio = 0.0;    ///< eta_r of the rolling spring's dashpot [-] (epsd only)
   real tangential_damping_ratio = 0.5; ///< c_t / c_n [-]
   /// Burger's viscoelastic material (pitch): every pair with this material uses the Burger's
   /// contact law with these macroscale parameters (coke-coke stays elastic; thesis fig. 8.1).
@@ -41,6 +42,7 @@ struct PairParameters {
   real friction;                  ///< mu [-]
   real restitution;               ///< e [-]
   real rolling_friction;          ///< mu_r [-]
+  real rolling_damping_ratio;     ///< eta_r [-] (rolling_model epsd; see rolling_model.h)
   real tangential_damping_ratio;  ///< c_t / c_n [-]
   /// Linear law: c_n = linear_damping * sqrt(m* k_n), linear_damping = 2 zeta,
   /// zeta = -ln e / sqrt(pi^2 + ln^2 e) (exact restitution e for the linear spring-dashpot).
