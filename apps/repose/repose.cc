@@ -162,6 +162,15 @@ void declare(ParameterHandler& prm) {
 }
 
 constexpr double gate_settled_rms_speed = 0.05;  // [m/s], the gate opens (the cylinder lifts) only on a settled sample
+// A grain whose centre still moves faster than moving_grain_speed [m/s] at the reading is moving (at
+// 1 mm/s a -4+8 grain shifts by its own size within seconds). One or two grains rolling away on the
+// floor do not make the heap's angle a snapshot (sessions 14b-15: the whole kinetic energy of a pile
+// at rest was one such grain), so the heap counts as flowing only if more than flowing_fraction of
+// the grains, and more than two, move; the run then warns on stderr and records heap_at_rest =
+// false, and still fits.
+constexpr double moving_grain_speed = 1e-3;
+constexpr double flowing_fraction = 0.05;
+constexpr std::size_t stray_grains = 2;
 // The lowest sphere bottom while the gate is closed (the record that shows the gate held) is the
 // minimum over every 100th step and the step the gate opens, not a scan of all spheres each step.
 // A grain that got through or past the gate falls to the floor and stays below it, so a later
@@ -608,7 +617,18 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
   dir.add_output("spheres.vtu");
   dir.record("final_kinetic_energy_J", system.kinetic_energy());
+  std::size_t moving = 0;
+  for (const dem::Vec3& v : system.clumps.velocity) moving += v.norm() > moving_grain_speed;
+  const double grain_count = double(system.n_clumps());
+  const bool at_rest = moving <= stray_grains || double(moving) <= flowing_fraction * grain_count;
+  dir.record("grains_moving_at_end", double(moving));
+  dir.record("heap_at_rest", at_rest);
   dir.finish();
+  if (!at_rest)  // also with --quiet, which silences progress only
+    std::cerr << "anode repose: warning: the heap is still moving at the end (" << moving << " of "
+              << grain_count << " grains faster than " << moving_grain_speed << " m/s: more than "
+              << 100 * flowing_fraction << " % and more than " << stray_grains << "), so the angle below is a snapshot of a flowing pile; "
+              << "lengthen Funnel/run_time_s\n";
   std::cout << std::setprecision(4) << "anode repose: " << system.n_clumps() << " grains, friction "
             << sample.materials.pair(0, 0).friction << ": " << line << ", kinetic energy "
             << system.kinetic_energy() << " J\n  output: " << dir.path().string() << '\n';

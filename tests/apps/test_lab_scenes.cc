@@ -279,6 +279,25 @@ TEST(VerificationLabScenes, ReposeLiftedCylinderReleasesTheSettledColumn) {
     EXPECT_NEAR(total, 1.0e-3, 0.01e-3) << "the bodies of the column do not carry the 1 g sample";
     EXPECT_TRUE(fs::exists(out / "column.json"));
   }
+  // The heap's state at the reading: warned about (and recorded) exactly when it still moves.
+  const auto warned = [](const Result& run) { return run.err.find("still moving") != std::string::npos; };
+  const auto recorded_at_rest = [&] {
+    return anode_test::slurp_file(out / "run.json").find("\"heap_at_rest\": true") != std::string::npos;
+  };
+  const double moving_grains = number("grains_moving_at_end");
+  const bool moving = moving_grains > 2 && moving_grains > 0.05 * summary["grains"];
+  EXPECT_EQ(warned(r), moving) << r.err;
+  EXPECT_EQ(recorded_at_rest(), !moving);
+  fs::remove_all(out);
+  // Read as soon as a fast rim (1 m/s) has cleared the grains (run_time_s 0), the released column is
+  // still flowing: a warning, not an error.
+  const Result flowing = anode("repose --quiet --out " + out.string() + reference_option() + scene +
+                               " --set Cylinder/lift_time_s=0.3 --set Cylinder/lift_speed_mm_s=1000"
+                               " --set Funnel/run_time_s=0");
+  ASSERT_EQ(flowing.code, 0) << flowing.err;
+  EXPECT_GT(number("grains_moving_at_end"), std::max(2.0, 0.05 * csv_row(out / "summary.csv")["grains"]));
+  EXPECT_TRUE(warned(flowing)) << flowing.err;
+  EXPECT_FALSE(recorded_at_rest());
   fs::remove_all(out);
   // Lifting before the column has settled is refused; the funnel's gate does not apply.
   const Result early = anode("repose --quiet --out " + out.string() + reference_option() + scene +
