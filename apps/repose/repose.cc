@@ -627,8 +627,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (!at_rest)  // also with --quiet, which silences progress only
     std::cerr << "anode repose: warning: the heap is still moving at the end (" << moving << " of "
               << grain_count << " grains faster than " << moving_grain_speed << " m/s: more than "
-              << 100 * flowing_fraction << " % and more than " << stray_grains << "), so the angle below is a snapshot of a flowing pile; "
-              << "lengthen Funnel/run_time_s\n";
+              << 100 * flowing_fraction << " % and more than " << stray_grains
+              << "), so the angle below is a snapshot of a flowing pile; lengthen Funnel/run_time_s\n";
   std::cout << std::setprecision(4) << "anode repose: " << system.n_clumps() << " grains, friction "
             << sample.materials.pair(0, 0).friction << ": " << line << ", kinetic energy "
             << system.kinetic_energy() << " J\n  output: " << dir.path().string() << '\n';
