@@ -16,8 +16,8 @@ NormalModel ContactModelChoice::parse_normal(const std::string& name) {
 }
 
 RollingModel ContactModelChoice::parse_rolling(const std::string& name) {
-  if (name == "constant_torque") return RollingModel::constant_torque;
-  if (name == "epsd") return RollingModel::elastic_plastic_spring;
+  if (name == ConstantRollingTorque::name) return RollingModel::constant_torque;
+  if (name == ElasticPlasticRollingSpring::name) return RollingModel::elastic_plastic_spring;
   throw InputError(cat("unknown rolling resistance model '", name, "': expected constant_torque or epsd"));
 }
 
@@ -32,7 +32,7 @@ std::string ContactModelChoice::normal_name(NormalModel m) {
 }
 
 std::string ContactModelChoice::rolling_name(RollingModel m) {
-  return m == RollingModel::elastic_plastic_spring ? "epsd" : "constant_torque";
+  return m == RollingModel::elastic_plastic_spring ? ElasticPlasticRollingSpring::name : ConstantRollingTorque::name;
 }
 
 std::size_t ContactModelChoice::history_size(const MaterialTable& materials) const {

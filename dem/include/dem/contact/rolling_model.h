@@ -25,6 +25,7 @@ namespace dem {
 enum class RollingModel { constant_torque, elastic_plastic_spring };
 
 struct ConstantRollingTorque {
+  static constexpr const char* name = "constant_torque";
   static Vec3 torque(const ContactGeometry& g, const ContactKinematics& k, real normal_force,
                      real rolling_friction) {
     // Only the rolling part of the relative spin (perpendicular to the normal) is resisted.
@@ -37,6 +38,7 @@ struct ConstantRollingTorque {
 };
 
 struct ElasticPlasticRollingSpring {
+  static constexpr const char* name = "epsd";
   /// History: the rolling moment on body i (3 doubles), kept in the current tangent plane.
   static constexpr std::size_t history_size = 3;
 
