@@ -184,6 +184,52 @@ TEST(VerificationLinearContact, RestitutionAndDurationTwoSpheres) {
   }
 }
 
+// A rim edge is a point obstacle for the sphere: a sphere running at the rim along the line from
+// the rim point through its centre (in the meridian plane) keeps the same nearest point, so the
+// impact is the linear spring-dashpot collision with a fixed wall: it rebounds along the same line
+// at e v after pi / omega_d. Checked for the bottom rim of a tube (hit from below, inside) and the
+// outlet rim of a funnel (hit from below: a ball of radius 1 mm, an outlet of radius 0.6 mm). The
+// wall is of the ball's material, so the pair stiffness is k / 2 (springs in series).
+TEST(VerificationRimEdge, ImpactOnATubeRimAndAFunnelOutletIsAFixedPointCollision) {
+  const real R = 1e-3, v = 0.3, k = 1e4;
+  struct Case {
+    const char* name;
+    WallGeometry geometry;
+    Vec3 rim_point, direction;  // direction: the unit vector from the rim point to the centre
+  };
+  const real a = 0.3;  // funnel half angle [rad]
+  const std::vector<Case> cases = {
+      {"tube bottom rim", CylinderGeometry{Vec3::Zero(), Vec3::UnitZ(), 5e-3, 0, 0.05},
+       Vec3(5e-3, 0, 0), Vec3(-1, 0, -2).normalized()},
+      {"funnel outlet", ConeGeometry{Vec3::Zero(), Vec3::UnitZ(), a, 0.6e-3 / std::tan(a), 0.05},
+       Vec3(0, 0.6e-3, 0.6e-3 / std::tan(a)), Vec3(0, -0.3, -1).normalized()}};
+  for (const real e : {1.0, 0.5}) {
+    for (const Case& c : cases) {
+      test::Scene scene;
+      Material ball = test::elastic_material("ball", 1e9, 0.3, 1500, e, 0.5);
+      ball.normal_stiffness = ball.tangential_stiffness = k;
+      scene.materials.add(ball);
+      scene.finalize();
+      scene.system->add_sphere(c.rim_point + (R + 1e-7) * c.direction, R, 0, -v * c.direction);
+      std::vector<Wall> walls;
+      walls.emplace_back("rim", c.geometry, 0);
+      const real mass = 1500 * sphere_volume(R);
+      const real zeta = e < 1 ? -std::log(e) / std::sqrt(pi * pi + std::log(e) * std::log(e)) : 0;
+      const real tc = pi / (std::sqrt(0.5 * k / mass) * std::sqrt(1 - zeta * zeta));
+      SimulationSettings s;
+      s.gravity = Vec3::Zero();
+      s.time_step = tc / 2000;
+      Simulation sim(*scene.system, std::move(walls), s);
+      const ImpactResult r = run_impact(sim, 10 * tc);
+      EXPECT_NEAR(r.velocity_after.dot(c.direction) / v, e, 1e-3) << c.name << ", e = " << e;
+      EXPECT_NEAR((r.velocity_after - r.velocity_after.dot(c.direction) * c.direction).norm() / v, 0, 1e-9)
+          << c.name << ": the rebound stays on the line through the rim point";
+      EXPECT_NEAR(r.contact_time / tc, 1, 0.01) << c.name << ", e = " << e;
+      EXPECT_NEAR(r.angular_velocity_after.norm(), 0, 1e-9) << c.name << ": a head-on impact exerts no torque";
+    }
+  }
+}
+
 // Cundall's local damping on an undamped linear contact: the approach runs on k (1 + alpha),
 // the rebound on k (1 - alpha), so e = sqrt((1 - alpha) / (1 + alpha)) and the contact lasts
 // pi/2 sqrt(m*/k) (1/sqrt(1 + alpha) + 1/sqrt(1 - alpha)). alpha >= 1 is refused.

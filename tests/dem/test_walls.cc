@@ -47,6 +47,36 @@ TEST(UnitWalls, CylinderInnerSurface) {
   EXPECT_FALSE(w.contact(Vec3(0.8, 0, 6), 0.3)) << "beyond the axial extent";
 }
 
+// Beyond its axial extent a tube is touched at its rim circle: the nearest rim point lies in the
+// sphere's meridian plane, and the overlap joins the inner surface's where the centre crosses the
+// end plane.
+TEST(UnitWalls, CylinderRimEdges) {
+  const Wall w("tube", CylinderGeometry{Vec3::Zero(), Vec3::UnitZ(), 1.0, 0, 5}, 0);
+  const real r = 0.3;
+  const auto below = w.contact(Vec3(0, 0.9, -0.1), r);  // inside, under the bottom rim
+  ASSERT_TRUE(below);
+  EXPECT_NEAR(below->overlap, r - std::sqrt(0.02), 1e-14);
+  EXPECT_NEAR(below->normal.dot(Vec3(0, -1, -1).normalized()), 1, 1e-14);
+  EXPECT_NEAR((below->point - Vec3(0, 1, 0)).norm(), 0, 1e-14);
+  const auto outside = w.contact(Vec3(1.1, 0, 5.1), r);  // outside, over the top rim
+  ASSERT_TRUE(outside);
+  EXPECT_NEAR(outside->overlap, r - std::sqrt(0.02), 1e-14);
+  EXPECT_NEAR(outside->normal.dot(Vec3(1, 0, 1).normalized()), 1, 1e-14);
+  // Continuity across the end plane: the surface contact at z = +eps, the rim at z = -eps.
+  const real eps = 1e-9;
+  const auto in = w.contact(Vec3(0.9, 0, eps), r), out = w.contact(Vec3(0.9, 0, -eps), r);
+  ASSERT_TRUE(in && out);
+  EXPECT_NEAR(in->overlap, out->overlap, 1e-12);
+  EXPECT_NEAR((in->normal - out->normal).norm(), 0, 1e-7);  // eps / 0.1
+  // On the axis every rim point is as far: a ball on a narrow tube still touches its rim.
+  const Wall narrow("tube", CylinderGeometry{Vec3::Zero(), Vec3::UnitZ(), 0.2, 0, 5}, 0);
+  const auto on_axis = narrow.contact(Vec3(0, 0, 5.1), r);
+  ASSERT_TRUE(on_axis);
+  EXPECT_NEAR(on_axis->overlap, r - std::sqrt(0.05), 1e-14);
+  EXPECT_FALSE(w.contact(Vec3(0.5, 0, -0.1), r)) << "well inside the rim";
+  EXPECT_FALSE(w.contact(Vec3(0.9, 0, -0.4), r)) << "well below the rim";
+}
+
 TEST(UnitWalls, ConeInnerSurface) {
   // Funnel with a 45 degree half angle: wall points satisfy rho = s.
   const real a = pi / 4;
@@ -67,6 +97,18 @@ TEST(UnitWalls, ConeInnerSurface) {
   EXPECT_NEAR(outside->overlap, r - 0.5 * std::sin(a), 1e-12);
   EXPECT_NEAR(outside->normal.dot(Vec3(1, 0, -1).normalized()), 1, 1e-12);
   EXPECT_FALSE(w.contact(Vec3(3.5, 0, 2), r));
+  // Beyond the shell's ends, the outlet rim (rho = s = 0.1) and the top rim (rho = s = 3).
+  const real r_small = 0.2;
+  const auto outlet = w.contact(Vec3(0.05, 0, 0), r_small);
+  ASSERT_TRUE(outlet);
+  EXPECT_NEAR(outlet->overlap, r_small - std::hypot(0.05, 0.1), 1e-12);
+  EXPECT_NEAR(outlet->normal.dot(Vec3(-0.05, 0, -0.1).normalized()), 1, 1e-12);
+  EXPECT_NEAR((outlet->point - Vec3(0.1, 0, 0.1)).norm(), 0, 1e-12);
+  const auto top = w.contact(Vec3(0, 2.9, 3.2), r);
+  ASSERT_TRUE(top);
+  EXPECT_NEAR(top->overlap, r - std::hypot(0.1, 0.2), 1e-12);
+  EXPECT_NEAR((top->point - Vec3(0, 3, 3)).norm(), 0, 1e-12);
+  EXPECT_FALSE(w.contact(Vec3(0, 0, -0.2), r_small)) << "well below the outlet";
 }
 
 TEST(UnitWalls, SinusoidalMotionVelocityIsTheDerivative) {

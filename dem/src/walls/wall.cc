@@ -39,12 +39,34 @@ std::optional<WallContact> rectangle_contact(const RectangleGeometry& g, const V
   return WallContact{n, overlap, closest};
 }
 
+// Beyond the extent of a tube or a funnel, a sphere can still touch its rim: the circle
+// `centre` + `radius` e (e the unit radial direction of the sphere centre `x`, any radial
+// direction when x is on the axis, where every rim point is as far). The nearest point of a
+// circle to x is the rim point in x's meridian plane, and the overlap r - |x - that point| is a
+// function of x alone, so the edge force is conservative and joins the surface's continuously
+// where x crosses the end plane. (Without it a grain leaning on a lifted cylinder or sitting on
+// a funnel outlet loses its support at once when its centre passes the end.)
+std::optional<WallContact> rim_contact(const Vec3& centre, const Vec3& axis, const Vec3& radial,
+                                       real radius, const Vec3& x, real r, real margin) {
+  const real rho = radial.norm();
+  const Vec3 e = rho > 1e-14 * radius ? Vec3(radial / rho) : Vec3(axis.unitOrthogonal());
+  const Vec3 rim = centre + radius * e;
+  const Vec3 w = x - rim;
+  const real distance = w.norm();
+  const real overlap = r - distance;
+  if (overlap <= -margin || distance < 1e-14 * radius) return std::nullopt;
+  return WallContact{w / distance, overlap, rim};
+}
+
 std::optional<WallContact> cylinder_contact(const CylinderGeometry& g, const Vec3& x, real r,
                                             real margin) {
   const Vec3 d = x - g.point;
   const real a = d.dot(g.axis);
-  if (a < g.axial_min || a > g.axial_max) return std::nullopt;
   const Vec3 radial = d - a * g.axis;
+  if (a < g.axial_min || a > g.axial_max) {
+    const real end = a < g.axial_min ? g.axial_min : g.axial_max;
+    return rim_contact(g.point + end * g.axis, g.axis, radial, g.radius, x, r, margin);
+  }
   const real rho = radial.norm();
   const real overlap = rho + r - g.radius;
   if (overlap <= -margin || rho < 1e-14 * g.radius) return std::nullopt;
@@ -63,7 +85,12 @@ std::optional<WallContact> cone_contact(const ConeGeometry& g, const Vec3& x, re
   // (s, rho) half-plane: the cone wall is the line through the apex with direction (c, sn).
   const real distance = rho * c - s * sn;  // > 0 beyond the wall
   const real along = s * c + rho * sn;     // foot point, distance from the apex
-  if (along < g.axial_min / c || along > g.axial_max / c) return std::nullopt;
+  if (along < g.axial_min / c || along > g.axial_max / c) {
+    // Beyond an end of the shell, the outlet or the top rim is the nearest point.
+    const real end = along < g.axial_min / c ? g.axial_min : g.axial_max;
+    return rim_contact(g.apex + end * g.axis, g.axis, radial, end * std::tan(g.half_angle), x, r,
+                       margin);
+  }
   // A funnel is a thin shell: a grain touches it from the inside or, once outside (fallen past
   // the outlet, thrown sideways), from the outside, and is pushed away from the shell either way.
   // (Treating it as solid outwards would shoot an outside grain back in through the wall.)

@@ -1,10 +1,12 @@
 #pragma once
 // Walls are geometry plus a motion law (style G6): they report the contact geometry with a
 // sphere and the wall velocity at a point; the contact law is the particles' own.
-// Geometries: infinite plane (one-sided), finite rectangular plate (two-sided), inner surface of
-// a cylinder (container), inner surface of a cone (funnel). Motions: fixed, constant velocity,
-// sinusoidal vibration, servo (holds a target normal stress on the bed), plus an optional
-// rotation about an axis (constant or oscillating, for the rheometer plate).
+// Geometries: infinite plane (one-sided), finite rectangular plate (two-sided, with its edges),
+// inner surface of a cylinder (container), thin conical shell (funnel); beyond its axial extent a
+// cylinder or cone is touched at its rim circle (the bottom of a lifted tube, a funnel outlet).
+// Motions: fixed, constant velocity, sinusoidal vibration, servo (holds a target normal stress on
+// the bed), plus an optional rotation about an axis (constant or oscillating, for the rheometer
+// plate).
 #include <optional>
 #include <string>
 #include <variant>
@@ -23,7 +25,7 @@ struct RectangleGeometry {
   Vec3 axis_u = Vec3::UnitX();  ///< in-plane axis (unit, normal to `normal`)
   real half_u = 1, half_v = 1;  ///< half side lengths along axis_u and normal x axis_u [m]
 };
-struct CylinderGeometry {  ///< particles inside
+struct CylinderGeometry {  ///< particles inside; beyond the axial extent, the rim edges
   Vec3 point = Vec3::Zero();   ///< a point on the axis
   Vec3 axis = Vec3::UnitZ();   ///< unit axis
   real radius = 1;             ///< [m]
