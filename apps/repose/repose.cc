@@ -179,6 +179,32 @@ constexpr std::size_t stray_grains = 2;
 // test scene (apps_tests ReposeGate...) the overlap was 0.076 mm scanned every step, 0.056 mm
 // sampled, against the 0.25 mm the test allows.
 constexpr std::uint64_t lowest_bottom_sample_steps = 100;
+// A jam: an arch over the outlet (or grains stopped on the funnel wall) holds grains in the funnel.
+// Once the sample is fed and the gate is out of the way, the spheres above the outlet are counted
+// every jam_check_interval of simulated time. When their number has not fallen for jam_time while
+// they rest (rms speed below jam_rest_speed), nothing more will run out: the run stops there, writes
+// the heap as it stands and fails (exit 3), naming the orifice width in grain diameters. (A draining
+// funnel loses spheres at every check; an arch of coke grains comes to rest within a few tens of ms.)
+constexpr double jam_check_interval = 0.01;  // [s]
+constexpr double jam_time = 0.2;             // [s]
+constexpr double jam_rest_speed = 0.01;      // [m/s]
+
+// The spheres whose centre is above the outlet, and their rms speed.
+struct FunnelContents {
+  std::size_t spheres = 0;
+  double rms_speed = 0;
+};
+FunnelContents funnel_contents(const dem::SphereArrays& s, double z_out) {
+  FunnelContents c;
+  double v2 = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.position[i].z() > z_out) {
+      ++c.spheres;
+      v2 += s.velocity[i].squaredNorm();
+    }
+  if (c.spheres > 0) c.rms_speed = std::sqrt(v2 / double(c.spheres));
+  return c;
+}
 
 double degrees_or_minus_one(double rad) { return std::isnan(rad) ? -1 : rad * 180 / dem::pi; }
 
@@ -473,8 +499,12 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (gated && interval * double(n_layers - 1) >= gate_open)
     throw dem::InputError(dem::cat("Funnel/gate_open_time_s = ", gate_open, " s: the layers are fed until ",
                                    interval * double(n_layers - 1), " s; open the gate later"));
+  const std::string orifice_width =
+      lifted ? std::string()
+             : dem::cat(", orifice ", 2e3 * r_out, " mm = ", r_out / b, " largest grains (bounding spheres) or ",
+                        2 * r_out / mean_diameter, " mean grain diameters wide");
   if (stop_for_check(context, dem::cat(sample.grains.size(), " grains, ", feeder.inserted(),
-                                      " in the first release, time step ", dt, " s")))
+                                      " in the first release, time step ", dt, " s", orifice_width)))
     return 0;
 
   dem::io::RunDirectory dir(out.directory, "repose");
@@ -518,8 +548,28 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     m.velocity = velocity;
     sim.walls()[wall].motion() = m;
   };
+  // The jam watch (funnel only): the contents at the last check, and since when they have stalled.
+  FunnelContents watched;
+  double next_jam_check = 0, stalled_since = -1;
+  bool jammed = false;
   // Grains that pile up above the insertion height wait in the funnel: the next layer waits.
   while (sim.time() < t_end - 0.5 * dt) {
+    if (!lifted && feeder.done() && (gate == Gate::none || gate == Gate::open) &&
+        sim.time() >= next_jam_check - 0.5 * dt) {
+      next_jam_check = sim.time() + jam_check_interval;
+      const FunnelContents now = funnel_contents(system.spheres, z_out);
+      if (now.spheres > 0 && now.spheres >= watched.spheres && now.rms_speed < jam_rest_speed) {
+        if (stalled_since < 0) stalled_since = sim.time();
+        if (sim.time() - stalled_since >= jam_time - 0.5 * dt) {
+          jammed = true;
+          watched = now;
+          break;
+        }
+      } else {
+        stalled_since = -1;
+      }
+      watched = now;
+    }
     if (gate == Gate::closed) {
       const bool open_now = sim.time() >= gate_open - 0.5 * dt;
       if (open_now || sim.step_count() % lowest_bottom_sample_steps == 0)
@@ -623,6 +673,29 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const bool at_rest = moving <= stray_grains || double(moving) <= flowing_fraction * grain_count;
   dir.record("grains_moving_at_end", double(moving));
   dir.record("heap_at_rest", at_rest);
+  if (!lifted) {
+    dir.record("funnel_jammed", jammed);
+    if (jammed) {
+      dem::io::Json rec = dem::io::Json::object();
+      rec.set("stalled_since_s", stalled_since);
+      rec.set("stopped_at_s", sim.time());
+      rec.set("spheres_above_outlet", double(watched.spheres));
+      rec.set("rms_speed_m_s", watched.rms_speed);
+      rec.set("orifice_in_largest_grains", r_out / b);
+      rec.set("orifice_in_mean_diameters", 2 * r_out / mean_diameter);
+      dir.record("funnel_jam", rec);
+      const std::string why = dem::cat(
+          "the funnel jammed: ", watched.spheres, " spheres above the outlet have rested (rms speed ",
+          watched.rms_speed, " m/s) since t = ", stalled_since, " s, so the run stopped at ", sim.time(),
+          " s with the heap as it stood (written); the orifice (", 2e3 * r_out, " mm) is ", r_out / b,
+          " largest grains or ", 2 * r_out / mean_diameter, " mean grain diameters wide");
+      dir.fail(why);
+      throw dem::SimulationError("repose: " + why + " (an arch over the outlet, grains at rest on the "
+                                 "funnel wall, or a heap grown up to the outlet); widen "
+                                 "Funnel/orifice_diameter_mm, steepen Funnel/half_angle_deg or raise "
+                                 "Funnel/orifice_height_mm");
+    }
+  }
   dir.finish();
   if (!at_rest)  // also with --quiet, which silences progress only
     std::cerr << "anode repose: warning: the heap is still moving at the end (" << moving << " of "

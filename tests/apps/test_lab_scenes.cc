@@ -124,6 +124,7 @@ TEST(VerificationLabScenes, ReposeRainFeedPassesEveryGrainThroughTheFunnel) {
   EXPECT_GE(population, 3);
   EXPECT_EQ(summary["grains"], population);  // every grain of the sample was fed
   EXPECT_EQ(summary["spheres_left_in_funnel"], 0);
+  EXPECT_NE(anode_test::slurp_file(out / "run.json").find("\"funnel_jammed\": false"), std::string::npos);
   const auto reader = read_vtu(out / "spheres.vtu");
   vtkUnstructuredGrid* grid = reader->GetOutput();
   ASSERT_GT(grid->GetNumberOfPoints(), 0);
@@ -195,6 +196,37 @@ TEST(VerificationLabScenes, ReposeGateHoldsTheSampleUntilItOpens) {
                              " --set Funnel/gate_open_time_s=0.01");
   EXPECT_EQ(early.code, 3) << early.err;
   EXPECT_NE(early.err.find("gate_open_time_s"), std::string::npos) << early.err;
+  fs::remove_all(out);
+}
+
+// A funnel whose orifice is barely wider than one grain jams: an arch of 4-sphere clumps over a
+// 7 mm outlet (1.1 largest grains) holds most of a 1 g sample. The jam watch sees the spheres above
+// the outlet stop draining and come to rest, and stops the run after jam_time (0.2 s) of it, long
+// before the set run time: exit 3, the reason in run.json ("failed", funnel_jam) with the heap as it
+// stood, and the spheres it reports above the outlet are those the fit leaves out as still in the
+// funnel.
+TEST(VerificationLabScenes, ReposeFunnelJamIsDetectedAndStopsTheRun) {
+  const fs::path out = scratch() / "repose_jam";
+  fs::remove_all(out);
+  const Result r = anode("repose --quiet --out " + out.string() + reference_option() +
+                         " --set Sample/sample_mass_g=1.0 --set Shapes/spheres_per_clump=4"
+                         " --set Funnel/slot_height_mm=15 --set Funnel/orifice_diameter_mm=7"
+                         " --set Funnel/run_time_s=2.0");
+  ASSERT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("the funnel jammed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Funnel/orifice_diameter_mm"), std::string::npos) << r.err;
+  const std::string record = anode_test::slurp_file(out / "run.json");
+  EXPECT_NE(record.find("\"status\": \"failed\""), std::string::npos);
+  EXPECT_NE(record.find("\"funnel_jammed\": true"), std::string::npos);
+  const auto number = [&](const std::string& key) { return run_json_number(out, key); };
+  EXPECT_NEAR(number("stopped_at_s") - number("stalled_since_s"), 0.2, 0.011);  // jam_time, checked every 0.01 s
+  EXPECT_LT(number("stopped_at_s"), 1.0);  // well before the 2 s run time
+  EXPECT_LT(number("rms_speed_m_s"), 0.01);
+  EXPECT_NEAR(number("orifice_in_largest_grains"), 1.1, 0.3);
+  auto summary = csv_row(out / "summary.csv");
+  EXPECT_GT(summary["spheres_left_in_funnel"], 0.5 * 4 * summary["grains"]);
+  EXPECT_EQ(number("spheres_above_outlet"), summary["spheres_left_in_funnel"]);
+  EXPECT_TRUE(fs::exists(out / "spheres.vtu"));
   fs::remove_all(out);
 }
 
