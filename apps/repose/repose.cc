@@ -57,9 +57,13 @@ using dealii::ParameterHandler;
 // code needs (scripts/peer_lift_lammps.py): the time step, gravity, the cylinder and the contact
 // law of the grain pairs and of the grain-wall pairs, in SI units. Written at once (atomically),
 // since run.json is written only when the run ends.
+struct LiftedColumn {
+  double lift_speed = 0, cylinder_radius = 0, cylinder_height = 0;  // [m/s], [m], [m]
+  double largest_bounding_radius = 0, column_top = 0;               // [m]
+  double run_time_after_clearing = 0;                               // [s]
+};
 void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation& sim,
-                         const GrainSample& sample, double lift_speed, double r_cyl, double h_cyl,
-                         double b, double column_top, double run_time) {
+                         const GrainSample& sample, const LiftedColumn& column) {
   auto law = [](const dem::PairParameters& p) {
     dem::io::Json j = dem::io::Json::object();
     j.set("normal_stiffness_N_m", p.normal_stiffness);
@@ -80,12 +84,12 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
   j.set("normal_model", dem::ContactModelChoice::normal_name(st.contact.normal));
   j.set("rolling_resistance", st.contact.rolling);
   if (st.contact.rolling) j.set("rolling_model", dem::ContactModelChoice::rolling_name(st.contact.rolling_model));
-  j.set("lift_speed_m_s", lift_speed);
-  j.set("cylinder_radius_m", r_cyl);
-  j.set("cylinder_height_m", h_cyl);
-  j.set("largest_bounding_radius_m", b);
-  j.set("column_top_m", column_top);
-  j.set("run_time_after_clearing_s", run_time);
+  j.set("lift_speed_m_s", column.lift_speed);
+  j.set("cylinder_radius_m", column.cylinder_radius);
+  j.set("cylinder_height_m", column.cylinder_height);
+  j.set("largest_bounding_radius_m", column.largest_bounding_radius);
+  j.set("column_top_m", column.column_top);
+  j.set("run_time_after_clearing_s", column.run_time_after_clearing);
   // Material 0 stands for every fraction: they differ only in density (read_grain_sample).
   j.set("grain_grain", law(sample.materials.pair(0, 0)));
   j.set("grain_wall", law(sample.materials.pair(0, sample.wall_material)));
@@ -610,7 +614,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       dem::io::write_clumps_vtu(sim, dir.file("column_clumps.vtu"));
       dir.add_output("column_spheres.vtu");
       dir.add_output("column_clumps.vtu");
-      write_column_record(dir, sim, sample, lift_speed, r_cyl, h_cyl, b, column_top, run_time);
+      write_column_record(dir, sim, sample, LiftedColumn{lift_speed, r_cyl, h_cyl, b, column_top, run_time});
       dir.add_output("column.json");
       move_wall(container_wall, dem::Vec3(0, 0, lift_speed));
       lift = Lift::lifting;
