@@ -189,9 +189,12 @@ constexpr std::uint64_t lowest_bottom_sample_steps = 100;
 // they rest (rms speed below jam_rest_speed), nothing more will run out: the run stops there, writes
 // the heap as it stands and fails (exit 3), naming the orifice width in grain diameters. (A draining
 // funnel loses spheres at every check; an arch of coke grains comes to rest within a few tens of ms.)
+// A jam holds more than jam_min_fraction of the spheres; fewer are grains caught on the wall: the run
+// goes on, and they are reported at the end (spheres_left_in_funnel, and a warning).
 constexpr double jam_check_interval = 0.01;  // [s]
 constexpr double jam_time = 0.2;             // [s]
 constexpr double jam_rest_speed = 0.01;      // [m/s]
+constexpr double jam_min_fraction = 0.05;
 
 // The spheres whose centre is above the outlet, and their rms speed.
 struct FunnelContents {
@@ -562,7 +565,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
         sim.time() >= next_jam_check - 0.5 * dt) {
       next_jam_check = sim.time() + jam_check_interval;
       const FunnelContents now = funnel_contents(system.spheres, z_out);
-      if (now.spheres > 0 && now.spheres >= watched.spheres && now.rms_speed < jam_rest_speed) {
+      if (double(now.spheres) > jam_min_fraction * double(system.spheres.size()) &&
+          now.spheres >= watched.spheres && now.rms_speed < jam_rest_speed) {
         if (stalled_since < 0) stalled_since = sim.time();
         if (sim.time() - stalled_since >= jam_time - 0.5 * dt) {
           jammed = true;
@@ -701,6 +705,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     }
   }
   dir.finish();
+  if (still_in_funnel > 0)  // grains caught on the wall (too few for a jam) or a funnel still draining
+    std::cerr << "anode repose: warning: " << still_in_funnel << " spheres were still in the funnel (above "
+              << "its outlet) at the end; the heap lacks them\n";
   if (!at_rest)  // also with --quiet, which silences progress only
     std::cerr << "anode repose: warning: the heap is still moving at the end (" << moving << " of "
               << grain_count << " grains faster than " << moving_grain_speed << " m/s: more than "
