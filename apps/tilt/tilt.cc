@@ -14,10 +14,17 @@
 // grain must turn by at least about d / b; a sliding one hardly turns. A grain
 // that turned by less than half of d / b counts as sliding, and the sliding slip angle (the plate
 // angle at which half of the sliding grains have slipped) is the figure that follows mu_w.
+//
+// A grain can also be knocked: a tipping or rolling neighbour runs into it and pushes it over d at
+// an angle that is not its friction angle, while it hardly turns. So the grain-grain contacts are
+// watched from the start of the tilt; a contact between two grains that did not touch when the tilt
+// began marks both as knocked, and a grain knocked before its slip does not count as sliding.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <set>
+#include <utility>
 
 #include "common/command.h"
 #include "common/grain_sample.h"
@@ -104,6 +111,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::vector<dem::Vec3> reference(n);
   std::vector<dem::Quat> reference_orientation(n);
   std::vector<double> slip_angle(n, -1), rotation_at_slip(n, -1);
+  std::vector<char> knocked(n, 0), knocked_at_slip(n, 0);
   dem::io::CsvTable history({"tilt_time_s", "plate_angle_deg", "slipped_fraction", "mean_relative_displacement_mm",
                              "kinetic_energy_J"});
   const std::uint64_t record_every = std::max<std::uint64_t>(1, std::llround(0.005 / dt));
@@ -123,6 +131,21 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const double cosine = (relative.toRotationMatrix() * dem::Vec3::UnitZ()).z();
     return std::acos(std::clamp(cosine, -1.0, 1.0));
   };
+  // The pairs of grains (clump indices, lower first) whose spheres overlap now.
+  auto touching_grains = [&]() {
+    std::set<std::pair<std::int32_t, std::int32_t>> pairs;
+    const dem::NeighborList& nl = sim.neighbors();
+    const dem::SphereArrays& sp = system.spheres;
+    for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
+      const dem::index_t i = nl.first()[p], j = nl.second()[p];
+      const std::int32_t a = sp.clump[i], c = sp.clump[j];
+      if (a == c || a < 0 || c < 0) continue;
+      const double reach = sp.radius[i] + sp.radius[j];
+      if ((sp.position[i] - sp.position[j]).squaredNorm() < reach * reach) pairs.emplace(std::min(a, c), std::max(a, c));
+    }
+    return pairs;
+  };
+  std::set<std::pair<std::int32_t, std::int32_t>> touching_at_start;
   // Settle on the flat plate, then restart the clock at 0: the wall's rotation angle is
   // rotation_rate x time, so the tilt starts from the flat plate.
   while (sim.time() < settle - 0.5 * dt) {
@@ -141,6 +164,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       reference[k] = system.clumps.position[k];
       reference_orientation[k] = system.clumps.orientation[k];
     }
+    touching_at_start = touching_grains();
   }
   while (angle < max_angle) {
     sim.step();
@@ -148,6 +172,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const Eigen::AngleAxisd turn(-angle, dem::Vec3::UnitY());
     to_plate = turn.toRotationMatrix();
     plate_turn = dem::Quat(turn);
+    for (const auto& [a, c] : touching_grains())
+      if (!touching_at_start.count({a, c})) knocked[std::size_t(a)] = knocked[std::size_t(c)] = 1;
     std::size_t slipped = 0;
     double mean = 0;
     for (std::size_t k = 0; k < n; ++k) {
@@ -156,6 +182,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       if (slip_angle[k] < 0 && d > slip_distance) {
         slip_angle[k] = angle;
         rotation_at_slip[k] = rotation_on_plate(k);
+        knocked_at_slip[k] = knocked[k];
       }
       slipped += slip_angle[k] >= 0;
     }
@@ -171,42 +198,51 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // Largest turn [rad] of a grain that slid: half of d / b, b its bounding radius.
   auto sliding_limit = [&](std::size_t k) { return 0.5 * slip_distance / feeder.grain_shape(k).bounding_radius; };
   auto sliding = [&](std::size_t k) {
-    return slip_angle[k] >= 0 && rotation_at_slip[k] < sliding_limit(k);
+    return slip_angle[k] >= 0 && rotation_at_slip[k] < sliding_limit(k) && !knocked_at_slip[k];
   };
+  std::size_t knocked_grains = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (slip_angle[k] >= 0) slipped_angles.push_back(slip_angle[k] * 180 / dem::pi);
     if (sliding(k)) sliding_angles.push_back(slip_angle[k] * 180 / dem::pi);
+    knocked_grains += slip_angle[k] >= 0 && knocked_at_slip[k];
   }
   std::sort(slipped_angles.begin(), slipped_angles.end());
   std::sort(sliding_angles.begin(), sliding_angles.end());
   // As for the sample: the angle at which half of the sliding grains had slipped.
   const double sliding_deg = sliding_angles.empty() ? -1 : sliding_angles[(sliding_angles.size() - 1) / 2];
   dir.start_phase("output");
-  dem::io::CsvTable grains({"grain", "slip_angle_deg", "rotation_at_slip_deg", "sliding_limit_deg", "sliding"});
+  dem::io::CsvTable grains({"grain", "slip_angle_deg", "rotation_at_slip_deg", "sliding_limit_deg",
+                            "knocked_before_slip", "sliding"});
   for (std::size_t k = 0; k < n; ++k)
     grains.add_row({double(k), slip_angle[k] >= 0 ? slip_angle[k] * 180 / dem::pi : -1,
                     slip_angle[k] >= 0 ? rotation_at_slip[k] * 180 / dem::pi : -1,
-                    sliding_limit(k) * 180 / dem::pi, sliding(k) ? 1.0 : 0.0});
+                    sliding_limit(k) * 180 / dem::pi, knocked_at_slip[k] ? 1.0 : 0.0, sliding(k) ? 1.0 : 0.0});
   grains.write(dir.file("grains.csv"),
                {"plate angle at which each grain had moved slip_distance on the plate; -1 = never",
-                "rotation_at_slip_deg: its rotation relative to the plate then; sliding = 1 if that is below "
-                "sliding_limit_deg = (slip_distance / 2 / bounding radius), else it tipped or rolled"});
+                "rotation_at_slip_deg: its rotation relative to the plate then; knocked_before_slip = 1 if a "
+                "grain it did not touch when the tilt began touched it before then; sliding = 1 if not knocked "
+                "and the rotation is below sliding_limit_deg = (slip_distance / 2 / bounding radius), else "
+                "it tipped, rolled or was knocked"});
   history.write(dir.file("history.csv"), {"anode tilt: plate angle and slipped fraction"});
   const double slip_deg = half_angle >= 0 ? half_angle * 180 / dem::pi : -1;
   dem::io::CsvTable summary({"grains", "particle_wall_friction", "slip_angle_deg", "tan_slip_angle",
-                             "first_slip_deg", "last_slip_deg", "sliding_grains", "sliding_slip_angle_deg"});
+                             "first_slip_deg", "last_slip_deg", "sliding_grains", "sliding_slip_angle_deg",
+                             "knocked_grains"});
   summary.add_row({double(n), sample.materials.pair(0, sample.wall_material).friction, slip_deg,
                    slip_deg >= 0 ? std::tan(half_angle) : -1,
                    slipped_angles.empty() ? -1 : slipped_angles.front(),
-                   slipped_angles.empty() ? -1 : slipped_angles.back(), double(sliding_angles.size()), sliding_deg});
+                   slipped_angles.empty() ? -1 : slipped_angles.back(), double(sliding_angles.size()), sliding_deg,
+                   double(knocked_grains)});
   summary.write(dir.file("summary.csv"),
                 {"slip angle = plate angle at which half of the grains slipped; sliding slip angle = the same over "
-                 "the grains that slid (turned by less than slip_distance / 2 / bounding radius), -1 = none"});
+                 "the grains that slid (turned by less than slip_distance / 2 / bounding radius, and not knocked "
+                 "by another grain before), -1 = none; knocked_grains = slipped grains knocked before their slip"});
   dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
   for (const char* f : {"summary.csv", "grains.csv", "history.csv", "spheres.vtu"}) dir.add_output(f);
   dir.record("slip_angle_deg", slip_deg);
   dir.record("sliding_grains", sliding_angles.size());
   dir.record("sliding_slip_angle_deg", sliding_deg);
+  dir.record("knocked_grains", knocked_grains);
   dir.record("settled_kinetic_energy_J", settled_kinetic_energy);
   dir.finish();
   std::cout << std::setprecision(4) << "anode tilt: " << n << " grains, particle-wall friction "
@@ -214,7 +250,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
             << slip_deg << " deg (tan = " << (slip_deg >= 0 ? std::tan(half_angle) : -1)
             << "), " << slipped_angles.size() << " of " << n << " grains slipped by "
             << std::min(max_angle, angle) * 180 / dem::pi << " deg; " << sliding_angles.size()
-            << " slid (the rest tipped or rolled): sliding slip angle " << sliding_deg << " deg\n  output: " << dir.path().string() << '\n';
+            << " slid (the rest tipped, rolled or were knocked: " << knocked_grains
+            << " knocked by another grain): sliding slip angle " << sliding_deg << " deg\n  output: "
+            << dir.path().string() << '\n';
   return 0;
 }
 
@@ -226,6 +264,7 @@ Command tilt_command() {
           "constant rate and reports the angle at which half of the grains have moved "
           "slip_distance relative to the plate, and the same angle over the grains that slid "
           "rather than tipped or rolled (turned by less than slip_distance / 2 / bounding radius) "
+          "and were not knocked by another grain "
           "(summary.csv, grains.csv, history.csv, run.json).",
           declare, run};
 }

@@ -53,6 +53,27 @@ std::map<std::string, double> csv_row(const fs::path& p) {
   return out;
 }
 
+/// Every data row of a CSV file with a header line (comment lines skipped), as column -> value.
+std::vector<std::map<std::string, double>> csv_rows(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream cells(line);
+    std::string cell;
+    if (names.empty()) {
+      while (std::getline(cells, cell, ',')) names.push_back(cell);
+      continue;
+    }
+    std::map<std::string, double> row;
+    for (std::size_t c = 0; c < names.size() && std::getline(cells, cell, ','); ++c) row[names[c]] = std::atof(cell.c_str());
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 // A VTK unstructured grid read back from a .vtu file (kept alive by the returned reader).
 vtkSmartPointer<vtkXMLUnstructuredGridReader> read_vtu(const fs::path& p) {
   auto reader = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
@@ -474,6 +495,47 @@ TEST(VerificationLabScenes, TiltBallRollsAtTheRollingLagAndIsNotCountedAsSliding
   fs::remove_all(library);
 }
 TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu045) { check_flat_clump_slip(0.45); }
+
+// A grain that slides freely on the plate, whatever its shape, slips at theta0 + omega t* of the
+// flat clump above (Coulomb friction sums to mu_w N over its contacts). On the coke-10 shapes (the
+// default tilt: 0.4 g of -4+8, 20 deg/s, d = 1 mm, mu_w = 0.45: 26.57 deg), seeds 1 and 2, the
+// grains that tip or roll knock others, and a knocked grain can be pushed over d while hardly
+// turning (session 16: seed 1 had one pushed at 22.6 deg, seed 2 one at 17.4 deg, both counted as
+// sliding before). So: every grain that counts as sliding slips within 0.3 deg of 26.57 deg, and
+// every grain that hardly turned yet slipped outside that band was knocked by another grain.
+TEST(VerificationLabScenes, TiltGrainsKnockedByTheirNeighboursAreNotCountedAsSliding) {
+  const fs::path coke10 = fs::path(ANODE_REFERENCE_DIR).parent_path().parent_path() / "meshes" / "coke-10";
+  const double expected = flat_clump::slip_angle_deg(0.45, 20, 1e-3);
+  for (const int seed : {1, 2}) {
+    const fs::path out = scratch() / ("tilt_knock_" + std::to_string(seed));
+    fs::remove_all(out);
+    const Result r = anode("tilt --quiet --out " + out.string() + reference_option() +
+                           " --set Shapes/library=directory --set Shapes/directory=" + coke10.string() +
+                           " --set Random/seed=" + std::to_string(seed));
+    ASSERT_EQ(r.code, 0) << r.err;
+    int sliding = 0, knocked_slow_turners = 0;
+    for (const auto& g : csv_rows(out / "grains.csv")) {
+      if (g.at("slip_angle_deg") < 0) continue;
+      const bool turned_little = g.at("rotation_at_slip_deg") < g.at("sliding_limit_deg");
+      const bool off_band = std::abs(g.at("slip_angle_deg") - expected) > 0.3;
+      if (g.at("sliding") == 1) {
+        ++sliding;
+        EXPECT_FALSE(off_band) << "seed " << seed << ", grain " << g.at("grain") << ": slid at "
+                               << g.at("slip_angle_deg") << " deg, expected " << expected;
+      }
+      if (turned_little && off_band) {
+        EXPECT_EQ(g.at("knocked_before_slip"), 1) << "seed " << seed << ", grain " << g.at("grain");
+        ++knocked_slow_turners;
+      }
+    }
+    EXPECT_GE(sliding, 2) << "seed " << seed;
+    EXPECT_EQ(csv_row(out / "summary.csv")["sliding_grains"], sliding);
+    std::cout << "tilt, coke-10, seed " << seed << ": " << sliding << " sliding grains, "
+              << knocked_slow_turners << " knocked grain(s) pushed over d off the Coulomb angle "
+              << expected << " deg\n";
+    fs::remove_all(out);
+  }
+}
 
 // calibrate/inversion.h: a known increasing function sampled on a grid is inverted within the
 // error of linear interpolation of its inverse; a non-monotone sample gets a non-decreasing fit
