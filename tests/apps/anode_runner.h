@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,6 +29,28 @@ inline std::string slurp_file(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The data rows of a CSV file with a header line ('#' comment lines skipped), by column name.
+inline std::vector<std::map<std::string, double>> csv_rows(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream cells(line);
+    std::string cell;
+    if (names.empty()) {
+      while (std::getline(cells, cell, ',')) names.push_back(cell);
+      continue;
+    }
+    std::map<std::string, double> row;
+    for (std::size_t c = 0; c < names.size() && std::getline(cells, cell, ','); ++c)
+      row[names[c]] = std::atof(cell.c_str());
+    rows.push_back(row);
+  }
+  return rows;
 }
 
 /// `anode <args>`; each call captures into a directory of its own (ctest runs test processes in

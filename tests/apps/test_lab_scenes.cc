@@ -36,6 +36,7 @@ const fs::path& scratch() {
 }
 
 using anode_test::Result;
+using anode_test::csv_rows;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
 
 // The one data row of a CSV with '#' comments, by column name.
@@ -51,27 +52,6 @@ std::map<std::string, double> csv_row(const fs::path& p) {
   std::string name, value;
   while (std::getline(h, name, ',') && std::getline(r, value, ',')) out[name] = std::atof(value.c_str());
   return out;
-}
-
-/// Every data row of a CSV file with a header line (comment lines skipped), as column -> value.
-std::vector<std::map<std::string, double>> csv_rows(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> names;
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream cells(line);
-    std::string cell;
-    if (names.empty()) {
-      while (std::getline(cells, cell, ',')) names.push_back(cell);
-      continue;
-    }
-    std::map<std::string, double> row;
-    for (std::size_t c = 0; c < names.size() && std::getline(cells, cell, ','); ++c) row[names[c]] = std::atof(cell.c_str());
-    rows.push_back(row);
-  }
-  return rows;
 }
 
 // A VTK unstructured grid read back from a .vtu file (kept alive by the returned reader).

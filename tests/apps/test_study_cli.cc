@@ -27,28 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 
 using anode_test::Result;
+using anode_test::csv_rows;
 Result anode(const std::string& args) { return anode_test::run_anode(args); }
-
-// The data rows of a CSV with '#' comments, by column name.
-std::vector<std::map<std::string, double>> csv_rows(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> names;
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream l(line);
-    std::string cell;
-    if (names.empty()) {
-      while (std::getline(l, cell, ',')) names.push_back(cell);
-      continue;
-    }
-    std::map<std::string, double> row;
-    for (std::size_t k = 0; k < names.size() && std::getline(l, cell, ','); ++k) row[names[k]] = std::atof(cell.c_str());
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 std::string reference_option() {
   const char* env = std::getenv("ANODE_REFERENCE_DIR");
