@@ -18,6 +18,9 @@ Differences that remain, stated in the output:
   elastic part. Both are the same at rest.
 - anode stops the cylinder once its rim is two grain radii above the pile; LAMMPS lifts it for
   the time the column top needs and on (nothing is left to touch).
+- Since session 16 anode's cylinder has a rim edge (column.json "rim_edges"); LAMMPS' open
+  `region cylinder ... side in` has none (no contact once a centre is beyond its ends). For a
+  like-for-like check run anode with `--set Heap/rim_edges=false`; otherwise this script warns.
 
 usage: peer_lift_lammps.py RUN_DIR WORK_DIR [--lmp lmp] [--np 1] [--dry-run | --compare-only]
        [--anode build/apps/anode -- <the run's anode repose --set options>]
@@ -181,6 +184,9 @@ def main():
     col = json.load(open(os.path.join(a.run_dir, "column.json")))
     if col["normal_model"] != "linear" or col["rolling_resistance"] or col["local_damping"] != 0:
         sys.exit("peer_lift_lammps: only the linear law without rolling resistance or local damping is matched")
+    if col.get("rim_edges", False):
+        print("peer_lift_lammps: warning: the anode run has the cylinder's rim edge (Heap/rim_edges = true); "
+              "the LAMMPS region has none, so the piles differ by that too", file=sys.stderr)
     sph = read_vtu(os.path.join(a.run_dir, "column_spheres.vtu"))
     clu = read_vtu(os.path.join(a.run_dir, "column_clumps.vtu"))
     x, r, body = sph["Points"], sph["radius"], sph["clump"]

@@ -61,6 +61,7 @@ struct LiftedColumn {
   double lift_speed = 0, cylinder_radius = 0, cylinder_height = 0;  // [m/s], [m], [m]
   double largest_bounding_radius = 0, column_top = 0;               // [m]
   double run_time_after_clearing = 0;                               // [s]
+  bool rim_edges = true;  // the cylinder's bottom edge is a contact
 };
 void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation& sim,
                          const GrainSample& sample, const LiftedColumn& column) {
@@ -90,6 +91,7 @@ void write_column_record(const dem::io::RunDirectory& dir, const dem::Simulation
   j.set("largest_bounding_radius_m", column.largest_bounding_radius);
   j.set("column_top_m", column.column_top);
   j.set("run_time_after_clearing_s", column.run_time_after_clearing);
+  j.set("rim_edges", column.rim_edges);
   // Material 0 stands for every fraction: they differ only in density (read_grain_sample).
   j.set("grain_grain", law(sample.materials.pair(0, 0)));
   j.set("grain_wall", law(sample.materials.pair(0, sample.wall_material)));
@@ -136,6 +138,11 @@ void declare(ParameterHandler& prm) {
                  "the floor; lifted_cylinder = the sample is rained into an open cylinder on the floor "
                  "(section Cylinder), settles, and the cylinder is lifted away (no funnel, no fall; "
                  "Funnel/run_time_s then counts from the moment the cylinder clears the grains).");
+  declare_bool(prm, "rim_edges", true,
+               "true = a grain beyond the funnel's or the cylinder's end touches its rim (the outlet "
+               "and top circles, the cylinder's bottom edge as it lifts); false = the shell just ends "
+               "there, as in every run before session 16 and in LAMMPS' open region cylinder (for "
+               "reproducing those runs and the peer check).");
   prm.leave_subsection();
   prm.enter_subsection("Cylinder");
   declare_real(prm, "diameter_mm", 25, 1, 1e4,
@@ -358,6 +365,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   prm.leave_subsection();
   prm.enter_subsection("Heap");
   const bool lifted = prm.get("method") == "lifted_cylinder";
+  const bool rim_edges = prm.get_bool("rim_edges");
   prm.leave_subsection();
   prm.enter_subsection("Cylinder");
   const double r_cyl = 0.5e-3 * prm.get_double("diameter_mm");
@@ -414,10 +422,11 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // (absolute time), so its reference lies at -v t_lift and it starts displaced by +v t_lift.
   if (lifted)
     walls.emplace_back("cylinder",
-                       dem::CylinderGeometry{dem::Vec3(0, 0, -lift_speed * lift_time), dem::Vec3::UnitZ(), r_cyl, 0, h_cyl},
+                       dem::CylinderGeometry{dem::Vec3(0, 0, -lift_speed * lift_time), dem::Vec3::UnitZ(), r_cyl, 0,
+                                             h_cyl, rim_edges},
                        sample.wall_material);
   else
-    walls.emplace_back("funnel", dem::ConeGeometry{apex, dem::Vec3::UnitZ(), half, a_out, a_top},
+    walls.emplace_back("funnel", dem::ConeGeometry{apex, dem::Vec3::UnitZ(), half, a_out, a_top, rim_edges},
                        sample.wall_material);
   const std::size_t container_wall = walls.size() - 1;
   const bool gated = gate_open > 0;
@@ -618,7 +627,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       dem::io::write_clumps_vtu(sim, dir.file("column_clumps.vtu"));
       dir.add_output("column_spheres.vtu");
       dir.add_output("column_clumps.vtu");
-      write_column_record(dir, sim, sample, LiftedColumn{lift_speed, r_cyl, h_cyl, b, column_top, run_time});
+      write_column_record(dir, sim, sample, LiftedColumn{lift_speed, r_cyl, h_cyl, b, column_top, run_time, rim_edges});
       dir.add_output("column.json");
       move_wall(container_wall, dem::Vec3(0, 0, lift_speed));
       lift = Lift::lifting;

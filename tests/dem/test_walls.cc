@@ -75,6 +75,17 @@ TEST(UnitWalls, CylinderRimEdges) {
   EXPECT_NEAR(on_axis->overlap, r - std::sqrt(0.05), 1e-14);
   EXPECT_FALSE(w.contact(Vec3(0.5, 0, -0.1), r)) << "well inside the rim";
   EXPECT_FALSE(w.contact(Vec3(0.9, 0, -0.4), r)) << "well below the rim";
+  // rim = false (sessions 6-15, LAMMPS' open region cylinder): the shell just ends, also after a
+  // rotation of the wall (the flag travels with the geometry).
+  CylinderGeometry bare{Vec3::Zero(), Vec3::UnitZ(), 1.0, 0, 5};
+  bare.rim = false;
+  WallMotion turning;
+  turning.rotation_axis = Vec3::UnitZ();
+  turning.rotation_rate = 1.0;
+  Wall open("tube", bare, 0, turning);
+  open.advance(0, 0.5);
+  EXPECT_FALSE(open.contact(Vec3(0, 0.9, -0.1), r));
+  EXPECT_TRUE(open.contact(Vec3(0, 0.9, 0.1), r)) << "the inner surface stays";
 }
 
 TEST(UnitWalls, ConeInnerSurface) {
@@ -109,6 +120,9 @@ TEST(UnitWalls, ConeInnerSurface) {
   EXPECT_NEAR(top->overlap, r - std::hypot(0.1, 0.2), 1e-12);
   EXPECT_NEAR((top->point - Vec3(0, 3, 3)).norm(), 0, 1e-12);
   EXPECT_FALSE(w.contact(Vec3(0, 0, -0.2), r_small)) << "well below the outlet";
+  ConeGeometry bare{Vec3::Zero(), Vec3::UnitZ(), a, 0.1, 3};
+  bare.rim = false;
+  EXPECT_FALSE(Wall("funnel", bare, 0).contact(Vec3(0.05, 0, 0), r_small)) << "no outlet rim";
 }
 
 TEST(UnitWalls, SinusoidalMotionVelocityIsTheDerivative) {

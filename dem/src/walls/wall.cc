@@ -64,6 +64,7 @@ std::optional<WallContact> cylinder_contact(const CylinderGeometry& g, const Vec
   const real a = d.dot(g.axis);
   const Vec3 radial = d - a * g.axis;
   if (a < g.axial_min || a > g.axial_max) {
+    if (!g.rim) return std::nullopt;
     const real end = a < g.axial_min ? g.axial_min : g.axial_max;
     return rim_contact(g.point + end * g.axis, g.axis, radial, g.radius, x, r, margin);
   }
@@ -87,6 +88,7 @@ std::optional<WallContact> cone_contact(const ConeGeometry& g, const Vec3& x, re
   const real along = s * c + rho * sn;     // foot point, distance from the apex
   if (along < g.axial_min / c || along > g.axial_max / c) {
     // Beyond an end of the shell, the outlet or the top rim is the nearest point.
+    if (!g.rim) return std::nullopt;
     const real end = along < g.axial_min / c ? g.axial_min : g.axial_max;
     return rim_contact(g.apex + end * g.axis, g.axis, radial, end * std::tan(g.half_angle), x, r,
                        margin);
@@ -200,11 +202,11 @@ void Wall::update_pose() {
           },
           [&](const CylinderGeometry& g) -> WallGeometry {
             return CylinderGeometry{move(g.point), rot * g.axis, g.radius, g.axial_min,
-                                    g.axial_max};
+                                    g.axial_max, g.rim};
           },
           [&](const ConeGeometry& g) -> WallGeometry {
             return ConeGeometry{move(g.apex), rot * g.axis, g.half_angle, g.axial_min,
-                                g.axial_max};
+                                g.axial_max, g.rim};
           },
       },
       reference_);

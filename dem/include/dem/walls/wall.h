@@ -30,12 +30,14 @@ struct CylinderGeometry {  ///< particles inside; beyond the axial extent, the r
   Vec3 axis = Vec3::UnitZ();   ///< unit axis
   real radius = 1;             ///< [m]
   real axial_min = -1e30, axial_max = 1e30;  ///< extent along the axis from `point` [m]
+  bool rim = true;  ///< touched at the rim circles beyond the extent (false: the shell just ends)
 };
 struct ConeGeometry {  ///< a thin conical shell (a funnel: axis points to the wide end); grains touch it from either side
   Vec3 apex = Vec3::Zero();
   Vec3 axis = Vec3::UnitZ();
   real half_angle = 0.5;               ///< [rad]
   real axial_min = 0, axial_max = 1;   ///< extent along the axis from the apex [m]
+  bool rim = true;  ///< touched at the outlet and top rims beyond the extent (false: the shell just ends)
 };
 using WallGeometry = std::variant<PlaneGeometry, RectangleGeometry, CylinderGeometry, ConeGeometry>;
 
