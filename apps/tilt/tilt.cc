@@ -131,9 +131,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const double cosine = (relative.toRotationMatrix() * dem::Vec3::UnitZ()).z();
     return std::acos(std::clamp(cosine, -1.0, 1.0));
   };
-  // The pairs of grains (clump indices, lower first) whose spheres overlap now.
-  auto touching_grains = [&]() {
-    std::set<std::pair<std::int32_t, std::int32_t>> pairs;
+  // Calls f(a, c) for every pair of member spheres of two grains (clump indices a < c) that
+  // overlap now; a pair of grains touching at several spheres comes once per sphere pair.
+  auto for_each_touching = [&](auto&& f) {
     const dem::NeighborList& nl = sim.neighbors();
     const dem::SphereArrays& sp = system.spheres;
     for (std::size_t p = 0; p < nl.n_pairs(); ++p) {
@@ -141,9 +141,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       const std::int32_t a = sp.clump[i], c = sp.clump[j];
       if (a == c || a < 0 || c < 0) continue;
       const double reach = sp.radius[i] + sp.radius[j];
-      if ((sp.position[i] - sp.position[j]).squaredNorm() < reach * reach) pairs.emplace(std::min(a, c), std::max(a, c));
+      if ((sp.position[i] - sp.position[j]).squaredNorm() < reach * reach) f(std::min(a, c), std::max(a, c));
     }
-    return pairs;
   };
   std::set<std::pair<std::int32_t, std::int32_t>> touching_at_start;
   // Settle on the flat plate, then restart the clock at 0: the wall's rotation angle is
@@ -164,7 +163,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       reference[k] = system.clumps.position[k];
       reference_orientation[k] = system.clumps.orientation[k];
     }
-    touching_at_start = touching_grains();
+    for_each_touching([&](std::int32_t a, std::int32_t c) { touching_at_start.emplace(a, c); });
   }
   while (angle < max_angle) {
     sim.step();
@@ -172,8 +171,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const Eigen::AngleAxisd turn(-angle, dem::Vec3::UnitY());
     to_plate = turn.toRotationMatrix();
     plate_turn = dem::Quat(turn);
-    for (const auto& [a, c] : touching_grains())
+    for_each_touching([&](std::int32_t a, std::int32_t c) {
       if (!touching_at_start.count({a, c})) knocked[std::size_t(a)] = knocked[std::size_t(c)] = 1;
+    });
     std::size_t slipped = 0;
     double mean = 0;
     for (std::size_t k = 0; k < n; ++k) {
