@@ -672,10 +672,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // --- Heap surface and fit (grains still in or at the funnel are left out).
   dir.start_phase("fit");
   const auto& s = system.spheres;
-  double still_in_funnel = 0;
-  if (!lifted)
-    for (std::size_t i = 0; i < s.size(); ++i)
-      if (s.position[i].z() > z_out) still_in_funnel += 1;
+  const double still_in_funnel = lifted ? 0 : double(funnel_contents(s, z_out).spheres);
   const auto profile = dem::analysis::heap_profile(s.position, s.radius, cut);
   dir.start_phase("output");
   HeapFacts facts{double(system.n_clumps()), sample.materials.pair(0, 0).friction, still_in_funnel,

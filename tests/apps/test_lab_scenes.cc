@@ -41,17 +41,8 @@ Result anode(const std::string& args) { return anode_test::run_anode(args); }
 
 // The one data row of a CSV with '#' comments, by column name.
 std::map<std::string, double> csv_row(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line, header, row;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header.empty()) header = line; else if (row.empty()) row = line;
-  }
-  std::map<std::string, double> out;
-  std::stringstream h(header), r(row);
-  std::string name, value;
-  while (std::getline(h, name, ',') && std::getline(r, value, ',')) out[name] = std::atof(value.c_str());
-  return out;
+  const auto rows = csv_rows(p);
+  return rows.empty() ? std::map<std::string, double>{} : rows.front();
 }
 
 // A VTK unstructured grid read back from a .vtu file (kept alive by the returned reader).

@@ -752,7 +752,8 @@ real Simulation::elastic_energy() const {
       const Vec3 xi(h[0], h[1], h[2]);
       real e = 0.5 * p.normal_stiffness * g.overlap * g.overlap + 0.5 * p.tangential_stiffness * xi.squaredNorm();
       if (rolling_spring && p.tangential_stiffness > 0) {  // M^2 / (2 k_r), k_r = k_t R*^2
-        const Vec3 moment(h[3], h[4], h[5]);
+        const real* m = h + CoulombTangential::history_size;  // the rolling moment follows the tangential spring
+        const Vec3 moment(m[0], m[1], m[2]);
         const real r = g.effective_radius;
         e += 0.5 * moment.squaredNorm() / (p.tangential_stiffness * r * r);
       }

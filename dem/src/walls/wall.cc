@@ -90,8 +90,7 @@ std::optional<WallContact> cone_contact(const ConeGeometry& g, const Vec3& x, re
     // Beyond an end of the shell, the outlet or the top rim is the nearest point.
     if (!g.rim) return std::nullopt;
     const real end = along < g.axial_min / c ? g.axial_min : g.axial_max;
-    return rim_contact(g.apex + end * g.axis, g.axis, radial, end * std::tan(g.half_angle), x, r,
-                       margin);
+    return rim_contact(g.apex + end * g.axis, g.axis, radial, end * sn / c, x, r, margin);
   }
   // A funnel is a thin shell: a grain touches it from the inside or, once outside (fallen past
   // the outlet, thrown sideways), from the outside, and is pushed away from the shell either way.
