@@ -19,6 +19,9 @@
 // an angle that is not its friction angle, while it hardly turns. So the grain-grain contacts are
 // watched from the start of the tilt; a contact between two grains that did not touch when the tilt
 // began marks both as knocked, and a grain knocked before its slip does not count as sliding.
+// Nor does a grain that touches another at its slip: a neighbour that leans on it from the start
+// can push it through that same contact as it tips (coke-10, seed 15: a grain slid 1.1 deg early
+// while the grain it had touched since the start tipped), or hold it back.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -112,6 +115,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::vector<dem::Quat> reference_orientation(n);
   std::vector<double> slip_angle(n, -1), rotation_at_slip(n, -1);
   std::vector<char> knocked(n, 0), knocked_at_slip(n, 0);
+  // Grain-grain contacts: the grains each touched when the tilt began; whether it touches one now
+  // (this step) and did at its slip.
+  std::vector<int> touched_at_start(n, 0);
+  std::vector<char> touching_now(n, 0), touching_at_slip(n, 0);
   dem::io::CsvTable history({"tilt_time_s", "plate_angle_deg", "slipped_fraction", "mean_relative_displacement_mm",
                              "kinetic_energy_J"});
   const std::uint64_t record_every = std::max<std::uint64_t>(1, std::llround(0.005 / dt));
@@ -163,7 +170,12 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       reference[k] = system.clumps.position[k];
       reference_orientation[k] = system.clumps.orientation[k];
     }
-    for_each_touching([&](std::int32_t a, std::int32_t c) { touching_at_start.emplace(a, c); });
+    for_each_touching([&](std::int32_t a, std::int32_t c) {
+      if (touching_at_start.emplace(a, c).second) {  // a new grain pair, not another sphere pair of one
+        ++touched_at_start[std::size_t(a)];
+        ++touched_at_start[std::size_t(c)];
+      }
+    });
   }
   while (angle < max_angle) {
     sim.step();
@@ -171,8 +183,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     const Eigen::AngleAxisd turn(-angle, dem::Vec3::UnitY());
     to_plate = turn.toRotationMatrix();
     plate_turn = dem::Quat(turn);
+    std::fill(touching_now.begin(), touching_now.end(), 0);
     for_each_touching([&](std::int32_t a, std::int32_t c) {
       if (!touching_at_start.count({a, c})) knocked[std::size_t(a)] = knocked[std::size_t(c)] = 1;
+      touching_now[std::size_t(a)] = touching_now[std::size_t(c)] = 1;
     });
     std::size_t slipped = 0;
     double mean = 0;
@@ -183,6 +197,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
         slip_angle[k] = angle;
         rotation_at_slip[k] = rotation_on_plate(k);
         knocked_at_slip[k] = knocked[k];
+        touching_at_slip[k] = touching_now[k];
       }
       slipped += slip_angle[k] >= 0;
     }
@@ -198,13 +213,15 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // Largest turn [rad] of a grain that slid: half of d / b, b its bounding radius.
   auto sliding_limit = [&](std::size_t k) { return 0.5 * slip_distance / feeder.grain_shape(k).bounding_radius; };
   auto sliding = [&](std::size_t k) {
-    return slip_angle[k] >= 0 && rotation_at_slip[k] < sliding_limit(k) && !knocked_at_slip[k];
+    return slip_angle[k] >= 0 && rotation_at_slip[k] < sliding_limit(k) && !knocked_at_slip[k] &&
+           !touching_at_slip[k];
   };
-  std::size_t knocked_grains = 0;
+  std::size_t knocked_grains = 0, touching_grains = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (slip_angle[k] >= 0) slipped_angles.push_back(slip_angle[k] * 180 / dem::pi);
     if (sliding(k)) sliding_angles.push_back(slip_angle[k] * 180 / dem::pi);
     knocked_grains += slip_angle[k] >= 0 && knocked_at_slip[k];
+    touching_grains += slip_angle[k] >= 0 && touching_at_slip[k];
   }
   std::sort(slipped_angles.begin(), slipped_angles.end());
   std::sort(sliding_angles.begin(), sliding_angles.end());
@@ -212,37 +229,43 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double sliding_deg = sliding_angles.empty() ? -1 : sliding_angles[(sliding_angles.size() - 1) / 2];
   dir.start_phase("output");
   dem::io::CsvTable grains({"grain", "slip_angle_deg", "rotation_at_slip_deg", "sliding_limit_deg",
-                            "knocked_before_slip", "sliding"});
+                            "knocked_before_slip", "grains_touched_at_start", "touching_a_grain_at_slip",
+                            "sliding"});
   for (std::size_t k = 0; k < n; ++k)
     grains.add_row({double(k), slip_angle[k] >= 0 ? slip_angle[k] * 180 / dem::pi : -1,
                     slip_angle[k] >= 0 ? rotation_at_slip[k] * 180 / dem::pi : -1,
-                    sliding_limit(k) * 180 / dem::pi, knocked_at_slip[k] ? 1.0 : 0.0, sliding(k) ? 1.0 : 0.0});
+                    sliding_limit(k) * 180 / dem::pi, knocked_at_slip[k] ? 1.0 : 0.0, double(touched_at_start[k]),
+                    touching_at_slip[k] ? 1.0 : 0.0, sliding(k) ? 1.0 : 0.0});
   grains.write(dir.file("grains.csv"),
                {"plate angle at which each grain had moved slip_distance on the plate; -1 = never",
                 "rotation_at_slip_deg: its rotation relative to the plate then; knocked_before_slip = 1 if a "
-                "grain it did not touch when the tilt began touched it before then; sliding = 1 if not knocked "
-                "and the rotation is below sliding_limit_deg = (slip_distance / 2 / bounding radius), else "
-                "it tipped, rolled or was knocked"});
+                "grain it did not touch when the tilt began touched it before then; grains_touched_at_start: "
+                "the grains it touched then; touching_a_grain_at_slip = 1 if it touched one at its slip; "
+                "sliding = 1 if neither knocked nor touching a grain at its slip and the rotation is below "
+                "sliding_limit_deg = (slip_distance / 2 / bounding radius), else it tipped, rolled, was "
+                "knocked, or was pushed or held by a neighbour"});
   history.write(dir.file("history.csv"), {"anode tilt: plate angle and slipped fraction"});
   const double slip_deg = half_angle >= 0 ? half_angle * 180 / dem::pi : -1;
   dem::io::CsvTable summary({"grains", "particle_wall_friction", "slip_angle_deg", "tan_slip_angle",
                              "first_slip_deg", "last_slip_deg", "sliding_grains", "sliding_slip_angle_deg",
-                             "knocked_grains"});
+                             "knocked_grains", "touching_grains"});
   summary.add_row({double(n), sample.materials.pair(0, sample.wall_material).friction, slip_deg,
                    slip_deg >= 0 ? std::tan(half_angle) : -1,
                    slipped_angles.empty() ? -1 : slipped_angles.front(),
                    slipped_angles.empty() ? -1 : slipped_angles.back(), double(sliding_angles.size()), sliding_deg,
-                   double(knocked_grains)});
+                   double(knocked_grains), double(touching_grains)});
   summary.write(dir.file("summary.csv"),
                 {"slip angle = plate angle at which half of the grains slipped; sliding slip angle = the same over "
-                 "the grains that slid (turned by less than slip_distance / 2 / bounding radius, and not knocked "
-                 "by another grain before), -1 = none; knocked_grains = slipped grains knocked before their slip"});
+                 "the grains that slid (turned by less than slip_distance / 2 / bounding radius, not knocked "
+                 "by another grain before, and touching none at their slip), -1 = none; knocked_grains = slipped "
+                 "grains knocked before their slip; touching_grains = slipped grains touching another at their slip"});
   dem::io::write_spheres_vtu(sim, dir.file("spheres.vtu"));
   for (const char* f : {"summary.csv", "grains.csv", "history.csv", "spheres.vtu"}) dir.add_output(f);
   dir.record("slip_angle_deg", slip_deg);
   dir.record("sliding_grains", sliding_angles.size());
   dir.record("sliding_slip_angle_deg", sliding_deg);
   dir.record("knocked_grains", knocked_grains);
+  dir.record("touching_grains", touching_grains);
   dir.record("settled_kinetic_energy_J", settled_kinetic_energy);
   dir.finish();
   std::cout << std::setprecision(4) << "anode tilt: " << n << " grains, particle-wall friction "
@@ -250,8 +273,9 @@ int run(ParameterHandler& prm, const CommandContext& context) {
             << slip_deg << " deg (tan = " << (slip_deg >= 0 ? std::tan(half_angle) : -1)
             << "), " << slipped_angles.size() << " of " << n << " grains slipped by "
             << std::min(max_angle, angle) * 180 / dem::pi << " deg; " << sliding_angles.size()
-            << " slid (the rest tipped, rolled or were knocked: " << knocked_grains
-            << " knocked by another grain): sliding slip angle " << sliding_deg << " deg\n  output: "
+            << " slid (the rest tipped, rolled, were knocked or touched a neighbour: " << knocked_grains
+            << " knocked by another grain, " << touching_grains
+            << " touching one at the slip): sliding slip angle " << sliding_deg << " deg\n  output: "
             << dir.path().string() << '\n';
   return 0;
 }
@@ -263,8 +287,8 @@ Command tilt_command() {
           "Drops one layer of grains on a square plate, lets them settle, tilts the plate at a "
           "constant rate and reports the angle at which half of the grains have moved "
           "slip_distance relative to the plate, and the same angle over the grains that slid "
-          "rather than tipped or rolled (turned by less than slip_distance / 2 / bounding radius) "
-          "and were not knocked by another grain "
+          "rather than tipped or rolled (turned by less than slip_distance / 2 / bounding radius), "
+          "were not knocked by another grain and touched none at their slip "
           "(summary.csv, grains.csv, history.csv, run.json).",
           declare, run};
 }

@@ -472,19 +472,22 @@ TEST(VerificationLabScenes, TiltFlatClumpSlipsAtTheFrictionAngleWithTheLagAtMu04
 // default tilt: 0.4 g of -4+8, 20 deg/s, d = 1 mm, mu_w = 0.45: 26.57 deg), seeds 1 and 2, the
 // grains that tip or roll knock others, and a knocked grain can be pushed over d while hardly
 // turning (session 16: seed 1 had one pushed at 22.6 deg, seed 2 one at 17.4 deg, both counted as
-// sliding before). So: every grain that counts as sliding slips within 0.3 deg of 26.57 deg, and
-// every grain that hardly turned yet slipped outside that band was knocked by another grain.
+// sliding before). A neighbour can also push a grain through a contact they had from the start:
+// seed 15 had grain 11 counted as sliding at 25.47 deg while grain 6, touching it since the start,
+// tipped (session 17). So: every grain that counts as sliding slips within 0.3 deg of 26.57 deg,
+// and every grain that hardly turned yet slipped outside that band was knocked by another grain
+// or touched one at its slip.
 TEST(VerificationLabScenes, TiltGrainsKnockedByTheirNeighboursAreNotCountedAsSliding) {
   const fs::path coke10 = fs::path(ANODE_REFERENCE_DIR).parent_path().parent_path() / "meshes" / "coke-10";
   const double expected = flat_clump::slip_angle_deg(0.45, 20, 1e-3);
-  for (const int seed : {1, 2}) {
+  for (const int seed : {1, 2, 15}) {
     const fs::path out = scratch() / ("tilt_knock_" + std::to_string(seed));
     fs::remove_all(out);
     const Result r = anode("tilt --quiet --out " + out.string() + reference_option() +
                            " --set Shapes/library=directory --set Shapes/directory=" + coke10.string() +
                            " --set Random/seed=" + std::to_string(seed));
     ASSERT_EQ(r.code, 0) << r.err;
-    int sliding = 0, knocked_slow_turners = 0;
+    int sliding = 0, knocked_slow_turners = 0, touching_slow_turners = 0, touching = 0;
     for (const auto& g : csv_rows(out / "grains.csv")) {
       if (g.at("slip_angle_deg") < 0) continue;
       const bool turned_little = g.at("rotation_at_slip_deg") < g.at("sliding_limit_deg");
@@ -494,16 +497,24 @@ TEST(VerificationLabScenes, TiltGrainsKnockedByTheirNeighboursAreNotCountedAsSli
         EXPECT_FALSE(off_band) << "seed " << seed << ", grain " << g.at("grain") << ": slid at "
                                << g.at("slip_angle_deg") << " deg, expected " << expected;
       }
+      touching += g.at("touching_a_grain_at_slip") == 1;
       if (turned_little && off_band) {
-        EXPECT_EQ(g.at("knocked_before_slip"), 1) << "seed " << seed << ", grain " << g.at("grain");
-        ++knocked_slow_turners;
+        const bool knocked = g.at("knocked_before_slip") == 1, touched = g.at("touching_a_grain_at_slip") == 1;
+        EXPECT_TRUE(knocked || touched) << "seed " << seed << ", grain " << g.at("grain");
+        knocked_slow_turners += knocked;
+        touching_slow_turners += touched && !knocked;
       }
     }
     EXPECT_GE(sliding, 2) << "seed " << seed;
-    EXPECT_EQ(csv_row(out / "summary.csv")["sliding_grains"], sliding);
+    auto summary = csv_row(out / "summary.csv");
+    EXPECT_EQ(summary["sliding_grains"], sliding);
+    EXPECT_EQ(summary["touching_grains"], touching);
+    if (seed == 15) {
+      EXPECT_GE(touching_slow_turners, 1);  // the case the touching rule is for
+    }
     std::cout << "tilt, coke-10, seed " << seed << ": " << sliding << " sliding grains, "
-              << knocked_slow_turners << " knocked grain(s) pushed over d off the Coulomb angle "
-              << expected << " deg\n";
+              << knocked_slow_turners << " knocked and " << touching_slow_turners
+              << " touching grain(s) moved over d off the Coulomb angle " << expected << " deg\n";
     fs::remove_all(out);
   }
 }
