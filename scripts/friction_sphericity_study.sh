@@ -27,7 +27,8 @@
 # in thesis 5.6.1, or "mu" = the same as the inter-particle mu of the run, the hypothesis that the
 # thesis changed both together), RESTITUTION (empty = the vbd default, 0.5), LOCAL_DAMPING
 # (Cundall's non-viscous "local" damping alpha, Time/local_damping; empty = the scene default 0,
-# off; PFC3D's default is 0.7).
+# off; PFC3D's default is 0.7), VBD_ARGS (more `anode vbd` arguments, split at spaces, e.g.
+# "--set Vibration/start=with_feed --set Feed/grains_per_release=10": the lab's vibrating feed).
 set -euo pipefail
 ANODE=${ANODE:-build/apps/anode}
 ROOT=${ROOT:-/tmp/fricsph/study}
@@ -38,6 +39,7 @@ FIGURE=${FIGURE:-}
 WALL_MU=${WALL_MU:-0.45}
 RESTITUTION=${RESTITUTION:-}
 LOCAL_DAMPING=${LOCAL_DAMPING:-}
+read -r -a VBD_EXTRA <<< "${VBD_ARGS:-}"
 if [[ $MODE == small ]]; then  # seconds: 2 g, 6 shapes of 5 spheres, 0.1 s of vibration, 2 runs
   FRACTION=${FRACTION:--4+6}; MASS_G=${MASS_G:-2}; VIBRATION_S=${VIBRATION_S:-0.1}
   SPHERES=${SPHERES:-5}; SHAPES=${SHAPES:-6}; MUS=${MUS:-0.2 0.45}; SETS=${SETS:-psi070}
@@ -83,6 +85,7 @@ vbd_run() {  # set mu vibration_s seed run-directory
   local wall=$WALL_MU; [[ $wall == mu ]] && wall=$2
   local extra=(); [[ -n $RESTITUTION ]] && extra=(--set "Particle material/restitution=$RESTITUTION" --set "Wall material/restitution=$RESTITUTION")
   [[ -n $LOCAL_DAMPING ]] && extra+=(--set "Time/local_damping=$LOCAL_DAMPING")
+  extra+=("${VBD_EXTRA[@]}")
   run vbd --quiet --out "$5" --set "Sample/fraction=$FRACTION" --set "Sample/sample_mass_g=$MASS_G" \
     --set Shapes/library=directory --set "Shapes/directory=$ROOT/shapes/$1/clumps" \
     --set Feed/mode=rain --set "Feed/settle_time_s=$SETTLE_S" \
@@ -111,7 +114,7 @@ done
 # One row per finished run (any seed found under runs/): set, mean sphericities of the set (mesh and clump, from shapes.csv), mu, VBD.
 results="$ROOT/results.csv"
 {
-  echo "# friction x sphericity study: $FRACTION, $MASS_G g, ${VIBRATION_S} s at 60 Hz / 0.2 mm, settling ${SETTLE_S} s before it, $SPHERES spheres per clump, $SHAPES shapes per set, wall friction $WALL_MU, restitution ${RESTITUTION:-default}, local damping ${LOCAL_DAMPING:-default}"
+  echo "# friction x sphericity study: $FRACTION, $MASS_G g, ${VIBRATION_S} s at 60 Hz / 0.2 mm, settling ${SETTLE_S} s before it, $SPHERES spheres per clump, $SHAPES shapes per set, wall friction $WALL_MU, restitution ${RESTITUTION:-default}, local damping ${LOCAL_DAMPING:-default}, more vbd arguments: ${VBD_ARGS:-none}"
   echo "set,psi_mesh_mean,psi_clump_mean,mu,vibration_s,seed,vbd_g_cm3,porosity,bed_height_mm,grains,mean_coordination,wall_time_s,vbd_before_vibration_g_cm3"
   for set in $SETS; do
     read -r pm pc < <(awk -F, '!/^#/ && $1 != "shape" {m += $11; c += $12; n++} END {printf "%.4f %.4f\n", m / n, c / n}' \

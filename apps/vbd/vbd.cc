@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 
 #include "common/command.h"
 #include "common/grain_sample.h"
@@ -50,8 +51,14 @@ void declare(ParameterHandler& prm) {
   declare_int(prm, "max_tries", 300, 1, 100000,
               "Rain mode: random trials per grain before a release is considered full.");
   declare_real(prm, "feed_time_s", 0.5, 0, 1e4,
-               "Time over which the layers of grains are released (the 70-100 s of the "
-               "laboratory feed are not simulated; see docs/validation/packing.md).");
+               "Time over which the layers of grains (layers mode) or the rain batches (rain mode "
+               "with grains_per_release > 0) are released (the 70-100 s of the laboratory feed are "
+               "not simulated; see docs/validation/packing.md).");
+  declare_int(prm, "grains_per_release", 0, 0, 1000000,
+              "Rain mode: at most this many grains per release, the releases spread evenly over "
+              "feed_time_s (a trickle, as the lab's vibrating conveyor feeds the cylinder); a "
+              "release also waits until the slot is free. 0 = the whole sample in as few releases "
+              "as fit the slot (one for 10 g).");
   declare_real(prm, "release_height_mm", 40, 0, 1e4,
                "A layer is released with its lowest point at this height above the floor, once "
                "no sphere is above it (the previous layer has dropped out of the slot) [mm].");
@@ -61,6 +68,11 @@ void declare(ParameterHandler& prm) {
   declare_real(prm, "settle_time_s", 0.3, 0, 1e4, "Settling after the last layer, before vibration [s].");
   prm.leave_subsection();
   prm.enter_subsection("Vibration");
+  declare_choice(prm, "start", "after_feed", "after_feed|with_feed",
+                 "after_feed = the cylinder vibrates for duration_s once the sample is fed and has "
+                 "settled; with_feed = it vibrates from the first release on, through the feed and "
+                 "the settling (the lab feeds the vibrating cylinder, ASTM D4292), then duration_s "
+                 "more, ending at the first whole cycle counted from the start.");
   declare_real(prm, "frequency_Hz", 60, 0, 1e4, "Vertical vibration frequency [Hz].");
   declare_real(prm, "amplitude_mm", 0.2, 0, 100, "Vibration amplitude [mm].");
   declare_real(prm, "duration_s", 2, 0, 1e4,
@@ -113,11 +125,15 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   const double drop_gap = 1e-3 * prm.get_double("drop_gap_mm");
   const double release = 1e-3 * prm.get_double("release_height_mm");
   const double settle_1 = prm.get_double("settle_time_s");
+  const std::size_t per_release = std::size_t(prm.get_integer("grains_per_release"));
   prm.leave_subsection();
+  if (!rain && per_release > 0)
+    throw dem::InputError("Feed/grains_per_release: only for mode = rain (layers mode releases one lattice layer at a time); set it to 0");
   prm.enter_subsection("Vibration");
+  const bool vibrate_with_feed = prm.get("start") == "with_feed";
   const double frequency = prm.get_double("frequency_Hz");
   const double amplitude = 1e-3 * prm.get_double("amplitude_mm");
-  const double cycles = std::round(prm.get_double("duration_s") * frequency);
+  double cycles = std::round(prm.get_double("duration_s") * frequency);
   const double vibration_time = frequency > 0 ? cycles / frequency : 0;
   const double settle_2 = prm.get_double("settle_time_s");
   prm.leave_subsection();
@@ -155,7 +171,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   std::vector<dem::Wall> walls = dem::make_cylinder(diameter, height, sample.wall_material);
   // One release: a rain batch into the slot above z_bottom, or one lattice layer.
   auto release_at = [&](double z_bottom) {
-    return rain ? feeder.insert_rain(system, z_bottom, z_bottom + slot_height, max_tries)
+    return rain ? feeder.insert_rain(system, z_bottom, z_bottom + slot_height, max_tries, dem::Vec3::Zero(),
+                                     per_release > 0 ? per_release : std::numeric_limits<std::size_t>::max())
                 : feeder.insert_layer(system, z_bottom);
   };
   if (release_at(std::max(release, drop_gap)) == 0)
@@ -169,8 +186,10 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   sim.setup();  // validates the time step against the critical step
   const double dt = sim.settings().time_step;
   // Rain mode: the number of releases is not known beforehand; a release follows as soon as the
-  // slot is free (the feed phase ends with the last release).
-  const std::size_t n_layers = rain ? 1 : feeder.layers_needed();
+  // slot is free (the feed phase ends with the last release). With grains_per_release, the
+  // releases are spread over feed_time_s.
+  const std::size_t n_layers =
+      rain ? (per_release > 0 ? (sample.grains.size() + per_release - 1) / per_release : 1) : feeder.layers_needed();
   const double layer_interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
   const dem::analysis::BedRegion region = dem::analysis::BedRegion::cylinder(diameter);
 
@@ -192,7 +211,8 @@ int run(ParameterHandler& prm, const CommandContext& context) {
     dir.record("feed_layers", n_layers);
     dir.record("grains_per_layer", feeder.sites_per_layer());
   }
-  dir.record("vibration_cycles", cycles);
+  dir.record("vibration_start", vibrate_with_feed ? "with_feed" : "after_feed");
+  if (rain) dir.record("grains_per_release", per_release);
 
   std::vector<Phase> phases;
   double t_end = layer_interval * double(n_layers > 0 ? n_layers - 1 : 0);
@@ -229,9 +249,23 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   double next_layer = layer_interval;
   std::size_t releases = 1;
   const auto sim_start = std::chrono::steady_clock::now();
+  // The table's motion, from the rest position at time t0.
+  auto start_vibration = [&](double t0) {
+    for (auto& w : sim.walls()) {
+      dem::WallMotion m;
+      m.kind = dem::WallMotion::Kind::sinusoidal;
+      m.axis = dem::Vec3::UnitZ();
+      m.amplitude = amplitude;
+      m.frequency = frequency;
+      m.phase = -2 * dem::pi * frequency * t0;
+      w.motion() = m;
+    }
+  };
+  if (vibrate_with_feed && frequency > 0) start_vibration(0);
   record();
   try {
-    while (sim.time() < t_total - 0.5 * dt) {
+    // The feed phase lasts until every grain is in, however long the releases wait for the slot.
+    while (phase == 0 || sim.time() < t_total - 0.5 * dt) {
       if (phase < phases.size() - 1 && sim.time() >= phases[phase].end_time - 0.5 * dt &&
           (phase > 0 || feeder.done())) {
         if (phase == 0) {  // the feed took longer than planned: shift the later phases
@@ -240,16 +274,15 @@ int run(ParameterHandler& prm, const CommandContext& context) {
           t_total += delay;
         }
         ++phase;
-        if (phases[phase].name == "vibrate" && vibration_time > 0) {
-          for (auto& w : sim.walls()) {
-            dem::WallMotion m;
-            m.kind = dem::WallMotion::Kind::sinusoidal;
-            m.axis = dem::Vec3::UnitZ();
-            m.amplitude = amplitude;
-            m.frequency = frequency;
-            m.phase = -2 * dem::pi * frequency * sim.time();  // starts at rest position
-            w.motion() = m;
-          }
+        if (phases[phase].name == "vibrate" && vibrate_with_feed && frequency > 0) {
+          // Vibrating since t = 0: duration_s more, to the next whole cycle counted from 0.
+          cycles = std::ceil((sim.time() + vibration_time) * frequency - 1e-9);
+          const double end = cycles / frequency;
+          t_total += end - phases[phase].end_time;
+          phases[phase].end_time = end;
+          phases[phase + 1].end_time = end + settle_2;
+        } else if (phases[phase].name == "vibrate" && vibration_time > 0) {
+          start_vibration(sim.time());  // starts at rest position
         } else if (phases[phase].name == "settle_after") {
           for (auto& w : sim.walls()) w.motion() = dem::WallMotion{};  // ends a whole cycle: at rest position
         }
@@ -358,6 +391,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   dir.record("simulation_wall_time_s", sim_seconds);
   dir.record("steps", sim.step_count());
   dir.record("feed_releases", releases);
+  dir.record("vibration_cycles", cycles);
   dir.finish();
 
   std::cout << std::setprecision(4) << "anode vbd: " << sample.population.recipe << ", "

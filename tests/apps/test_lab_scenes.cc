@@ -100,6 +100,64 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
   fs::remove_all(out);
 }
 
+// The lab feeds the vibrating cylinder (ASTM D4292): Vibration/start = with_feed shakes the table
+// from the first release on, and Feed/grains_per_release trickles the rain feed. Table kinematics
+// z(t) = A sin(2 pi f t) from t = 0: during the feed the floor reaches +-A (history every 1 ms,
+// 60 Hz: the sampled peak is within 1 - cos(pi f dt) = 0.2 % of A), the vibration stops at a whole
+// number of cycles counted from t = 0 (the floor back at rest to within A pi f dt: the step that
+// ends it is the one nearest the cycle's end; after the feed, where the start too is the step
+// nearest the planned time, within A 2 pi f dt), at least duration_s after
+// the settling; the trickle makes ceil(grains / 3) releases and the mass still closes. The
+// default (after_feed) keeps the floor still until the feed has settled.
+TEST(VerificationLabScenes, VbdVibratingFeedShakesTheTableFromTheStartAndStopsAtAWholeCycle) {
+  const double amplitude_mm = 0.2, f = 60;
+  for (const bool with_feed : {true, false}) {
+    const fs::path out = scratch() / (with_feed ? "vbd_with_feed" : "vbd_after_feed");
+    fs::remove_all(out);
+    const Result r = anode("vbd --quiet --out " + out.string() + reference_option() +
+                           " --set Sample/fraction=-4+8 --set Sample/sample_mass_g=1"
+                           " --set Feed/feed_time_s=0.1 --set Feed/settle_time_s=0.05 --set Feed/grains_per_release=3"
+                           " --set Vibration/duration_s=0.05 --set Vibration/settle_time_s=0.02"
+                           " --set Feed/release_height_mm=15 --set Feed/slot_height_mm=10"
+                           " --set Analysis/history_interval_s=0.001" +
+                           std::string(with_feed ? " --set Vibration/start=with_feed" : ""));
+    ASSERT_EQ(r.code, 0) << r.err;
+    auto summary = csv_row(out / "summary.csv");
+    EXPECT_NEAR(summary["sample_mass_g"], 1.0, 0.01);
+    const double grains = summary["grains"];
+    ASSERT_GE(grains, 4);
+    EXPECT_EQ(run_json_number(out, "feed_releases"), std::ceil(grains / 3));
+    const double dt = run_json_number(out, "time_step_s");
+    double peak_feed = 0, end_settle = 0, last_vibrating = 0;
+    const auto rows = csv_rows(out / "history.csv");
+    for (const auto& h : rows) {
+      const double z = std::abs(h.at("floor_displacement_mm"));
+      if (h.at("phase") == 0) peak_feed = std::max(peak_feed, z);
+      if (h.at("phase") == 1) end_settle = h.at("time_s");
+      if (h.at("phase") == 3) {  // at rest to within the step nearest the cycle's end (see above)
+        EXPECT_LE(z, amplitude_mm * (with_feed ? 1 : 2) * M_PI * f * dt * 1.0001)
+            << "settling after the vibration at t = " << h.at("time_s");
+      }
+      if (h.at("phase") == 2) last_vibrating = h.at("time_s");
+    }
+    const double cycles = run_json_number(out, "vibration_cycles");
+    EXPECT_EQ(cycles, std::round(cycles));
+    if (with_feed) {
+      EXPECT_NEAR(peak_feed, amplitude_mm, 0.003 * amplitude_mm);
+      EXPECT_GE(cycles / f, end_settle + 0.05 - 1e-3);  // duration_s after the settling (to a row)
+      EXPECT_LE(cycles / f, end_settle + 0.05 + 1 / f + 1e-3);
+      EXPECT_LE(last_vibrating, cycles / f + 1e-9);
+    } else {
+      EXPECT_EQ(peak_feed, 0);
+      EXPECT_EQ(cycles, std::round(0.05 * f));
+    }
+    std::cout << "vbd, vibration " << (with_feed ? "with" : "after") << " the feed: " << grains << " grains in "
+              << run_json_number(out, "feed_releases") << " releases, floor peak during the feed " << peak_feed
+              << " mm, " << cycles << " cycles, settling ended at " << end_settle << " s\n";
+    fs::remove_all(out);
+  }
+}
+
 // anode repose with the rain feed: the whole sample goes into the funnel in one free-space
 // release (the layer lattice of session 2 admitted 41 of 274 coke grains), and every grain
 // passes through the outlet: at the end all spheres lie between the floor and the outlet
@@ -764,7 +822,8 @@ TEST(UnitLabScenes, BadSampleIsRejectedBeforeWriting) {
   // An unknown recipe, a fraction whose apparent density is not given (-100+200), an unknown
   // top plane.
   for (const std::string bad : {" --set Sample/recipe=S9", " --set Sample/fraction=-100+200",
-                                " --set Analysis/top_plane=lowest"}) {
+                                " --set Analysis/top_plane=lowest",
+                                " --set Feed/mode=layers --set Feed/grains_per_release=3"}) {
     const Result r = anode("vbd --quiet --out " + out.string() + reference_option() + bad);
     EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(r.err.empty());
