@@ -102,8 +102,9 @@ TEST(VerificationLabScenes, SmallVbdRunClosesMassAndMeasuresTheBed) {
 
 // The lab feeds the vibrating cylinder (ASTM D4292): Vibration/start = with_feed shakes the table
 // from the first release on, and Feed/grains_per_release trickles the rain feed. Table kinematics
-// z(t) = A sin(2 pi f t) from t = 0: during the feed the floor reaches +-A (history every 1 ms,
-// 60 Hz: the sampled peak is within 1 - cos(pi f dt) = 0.2 % of A), the vibration stops at a whole
+// z(t) = A sin(2 pi f t) from t = 0: during the feed the floor reaches +-A (a history row every
+// 1 ms is 0.06 cycle at 60 Hz, so over 3 cycles and more the rows fall on every 0.02 cycle of the
+// phase, and the sampled peak lies within 1 - cos(2 pi 0.01) = 0.2 % of A), the vibration stops at a whole
 // number of cycles counted from t = 0 (the floor back at rest to within A pi f dt: the step that
 // ends it is the one nearest the cycle's end; after the feed, where the start too is the step
 // nearest the planned time, within A 2 pi f dt), at least duration_s after
