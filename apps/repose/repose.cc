@@ -515,10 +515,12 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   if (gated && interval * double(n_layers - 1) >= gate_open)
     throw dem::InputError(dem::cat("Funnel/gate_open_time_s = ", gate_open, " s: the layers are fed until ",
                                    interval * double(n_layers - 1), " s; open the gate later"));
+  // The orifice width in grain sizes (for --check and the jam report).
+  const double orifice_in_largest = r_out / b, orifice_in_mean = 2 * r_out / mean_diameter;
   const std::string orifice_width =
       lifted ? std::string()
-             : dem::cat(", orifice ", 2e3 * r_out, " mm = ", r_out / b, " largest grains (bounding spheres) or ",
-                        2 * r_out / mean_diameter, " mean grain diameters wide");
+             : dem::cat(", orifice ", 2e3 * r_out, " mm = ", orifice_in_largest, " largest grains (bounding spheres) or ",
+                        orifice_in_mean, " mean grain diameters wide");
   if (stop_for_check(context, dem::cat(sample.grains.size(), " grains, ", feeder.inserted(),
                                       " in the first release, time step ", dt, " s", orifice_width)))
     return 0;
@@ -695,14 +697,14 @@ int run(ParameterHandler& prm, const CommandContext& context) {
       rec.set("stopped_at_s", sim.time());
       rec.set("spheres_above_outlet", double(watched.spheres));
       rec.set("rms_speed_m_s", watched.rms_speed);
-      rec.set("orifice_in_largest_grains", r_out / b);
-      rec.set("orifice_in_mean_diameters", 2 * r_out / mean_diameter);
+      rec.set("orifice_in_largest_grains", orifice_in_largest);
+      rec.set("orifice_in_mean_diameters", orifice_in_mean);
       dir.record("funnel_jam", rec);
       const std::string why = dem::cat(
           "the funnel jammed: ", watched.spheres, " spheres above the outlet have rested (rms speed ",
           watched.rms_speed, " m/s) since t = ", stalled_since, " s, so the run stopped at ", sim.time(),
-          " s with the heap as it stood (written); the orifice (", 2e3 * r_out, " mm) is ", r_out / b,
-          " largest grains or ", 2 * r_out / mean_diameter, " mean grain diameters wide");
+          " s with the heap as it stood (written); the orifice (", 2e3 * r_out, " mm) is ", orifice_in_largest,
+          " largest grains or ", orifice_in_mean, " mean grain diameters wide");
       dir.fail(why);
       throw dem::SimulationError("repose: " + why + " (an arch over the outlet, grains at rest on the "
                                  "funnel wall, or a heap grown up to the outlet); widen "

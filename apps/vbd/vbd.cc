@@ -189,7 +189,7 @@ int run(ParameterHandler& prm, const CommandContext& context) {
   // slot is free (the feed phase ends with the last release). With grains_per_release, the
   // releases are spread over feed_time_s.
   const std::size_t n_layers =
-      rain ? (per_release > 0 ? (sample.grains.size() + per_release - 1) / per_release : 1) : feeder.layers_needed();
+      rain ? (per_release > 0 ? (feeder.size() + per_release - 1) / per_release : 1) : feeder.layers_needed();
   const double layer_interval = n_layers > 1 ? feed_time / double(n_layers - 1) : 0;
   const dem::analysis::BedRegion region = dem::analysis::BedRegion::cylinder(diameter);
 
